@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.16)
+project(bodyguards)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rospy nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs)
+find_package(ompl REQUIRED)
+# pybind11 under catkin: find the interpreter and headers first, as pybind11 expects.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+find_package(pybind11 REQUIRED)
+
+catkin_python_setup()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES bodyguards_core
+  CATKIN_DEPENDS roscpp rospy nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs
+  DEPENDS OMPL
+)
+
+# ---- ROS-free grid core ------------------------------------------------------
+add_library(bodyguards_core STATIC
+  src/core/grid.cpp
+  src/core/frontiers.cpp
+  src/core/distance.cpp
+  src/core/visibility.cpp
+  src/core/risk.cpp
+  src/core/simplify.cpp
+)
+# Linked into the Python extension, so it must be position independent.
+set_target_properties(bodyguards_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(bodyguards_core PUBLIC include)
+target_include_directories(bodyguards_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(bodyguards_core PRIVATE ${OMPL_LIBRARIES})
+target_compile_options(bodyguards_core PRIVATE -Wall -Wextra -Wpedantic)
+
+# ---- Python binding: bodyguards._core ----------------------------------------
+pybind11_add_module(_core src/bindings/core_module.cpp)
+target_link_libraries(_core PRIVATE bodyguards_core)
+target_compile_options(_core PRIVATE -Wall -Wextra)
+# Next to catkin's devel-space package shim, so `import bodyguards._core` works from
+# the venv and from sourced ROS shells alike.
+set_target_properties(_core PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# ---- install -----------------------------------------------------------------
+install(TARGETS bodyguards_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests -------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(core_test
+    test/core/frontiers_test.cpp
+    test/core/distance_test.cpp
+    test/core/visibility_test.cpp
+    test/core/risk_test.cpp
+    test/core/simplify_test.cpp
+  )
+  target_link_libraries(core_test bodyguards_core ${GTEST_MAIN_LIBRARIES})
+endif()

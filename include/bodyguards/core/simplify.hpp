@@ -1,0 +1,46 @@
+#pragma once
+/// @file simplify.hpp
+/// @brief Any-angle shortcutting of grid paths with OMPL's path simplifier.
+
+#include <cstdint>
+#include <vector>
+
+#include "bodyguards/core/distance.hpp"
+#include "bodyguards/core/grid.hpp"
+
+namespace bodyguards {
+
+/// @brief Parameters of path simplification.
+struct SimplifyConfig {
+  /// @brief Cells a shortcut may cross: KnownFree never crosses unknown cells.
+  Traversal traversal = Traversal::KnownFree;
+  /// @brief Random shortcut attempts of OMPL's PathSimplifier after the greedy pass
+  /// [attempts], >= 0; 0 keeps only the deterministic greedy pass.
+  int shortcut_attempts = 32;
+  /// @brief Seed of the simplifier's random choices: same input, same output.
+  std::uint32_t seed = 1;
+  void validate() const;
+};
+
+/// @brief A polyline in the world frame and its length.
+struct WorldPath {
+  std::vector<Point2> points;  ///< [m]
+  double length = 0.0;         ///< [m]
+};
+
+/// @brief True when the segment a-b [m] touches only passable cells (conservatively: a
+/// segment through a cell corner touches all cells around it).
+bool segmentPassable(const GridView& grid, Point2 a, Point2 b, Traversal traversal,
+                     MaskView blocked = {});
+
+/// @brief Shortcuts a grid path (cell centres) into an any-angle path.
+///
+/// Collinear cells are dropped, a deterministic greedy pass connects each vertex to the
+/// farthest later vertex in sight, and OMPL's shortcutPath (seeded) refines the rest.
+/// The result never touches a blocked, occupied or (KnownFree) unknown cell that the
+/// segments between consecutive input cells did not, and is never longer than the input.
+/// @throws CoreError if the input itself is not passable step by step
+WorldPath simplifyPath(const GridView& grid, const std::vector<Cell>& cells,
+                       const SimplifyConfig& config = {}, MaskView blocked = {});
+
+}  // namespace bodyguards

@@ -1,0 +1,92 @@
+#include "bodyguards/core/risk.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "bodyguards/core/frontiers.hpp"
+#include "bodyguards/core/visibility.hpp"
+
+namespace bodyguards {
+
+void RiskZoneConfig::validate() const {
+  if (!(risk_range > 0.0) || !std::isfinite(risk_range)) {
+    throw CoreError("risk_range: must be a positive finite distance [m]");
+  }
+  if (!(sample_step > 0.0) || !std::isfinite(sample_step)) {
+    throw CoreError("sample_step: must be a positive finite distance [m]");
+  }
+}
+
+void UpdateSafeConfig::validate() const {
+  if (unsafe_value < 0 || unsafe_value > 100) {
+    throw CoreError("unsafe_value: must lie in 0..100, got " + std::to_string(unsafe_value));
+  }
+}
+
+Mask riskRegions(const GridView& grid, const std::vector<Adversary>& adversaries) {
+  Mask out(grid.size(), 0);
+  for (std::size_t k = 0; k < adversaries.size(); ++k) {
+    const Adversary& a = adversaries[k];
+    grid.requireInside(a.cell, "adversaries[" + std::to_string(k) + "]");
+    addLosDisc(grid, a.cell, a.risk_range, out);
+  }
+  return out;
+}
+
+std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& config) {
+  config.validate();
+  const Mask boundary = frontierMask(grid, config.ignore_border);
+  const int block = std::max(1, static_cast<int>(std::lround(config.sample_step / grid.resolution())));
+  const int bw = (grid.width() + block - 1) / block;
+  const int bh = (grid.height() + block - 1) / block;
+  std::vector<std::uint8_t> taken(static_cast<std::size_t>(bw) * bh, 0);
+  std::vector<Cell> samples;
+  for (int y = 0; y < grid.height(); ++y) {
+    for (int x = 0; x < grid.width(); ++x) {
+      if (!boundary[grid.index(x, y)]) continue;
+      std::uint8_t& t = taken[static_cast<std::size_t>(y / block) * bw + x / block];
+      if (t) continue;
+      t = 1;
+      samples.push_back({x, y});
+    }
+  }
+  return samples;
+}
+
+Mask potentialRiskZones(const GridView& grid, const RiskZoneConfig& config) {
+  const std::vector<Cell> samples = sampleBoundary(grid, config);
+  Mask known_free(grid.size(), 0);
+  for (std::size_t i = 0; i < grid.size(); ++i) known_free[i] = grid.isFree(i) ? 1 : 0;
+  Mask out(grid.size(), 0);
+  for (const Cell& c : samples) {
+    addLosDisc(grid, c, config.risk_range, out, MaskView{known_free.data()});
+  }
+  return out;
+}
+
+std::vector<std::int8_t> updateSafe(const GridView& grid, MaskView zones, MaskView risk,
+                                    const UpdateSafeConfig& config) {
+  config.validate();
+  std::vector<std::int8_t> out(grid.data(), grid.data() + grid.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (risk[i]) {
+      out[i] = config.unsafe_value;
+    } else if (zones[i] && grid.isFree(i)) {
+      out[i] = kUnknown;
+    }
+  }
+  return out;
+}
+
+SafeMap computeSafeMap(const GridView& grid, const std::vector<Adversary>& adversaries,
+                       const RiskZoneConfig& zone_config,
+                       const UpdateSafeConfig& update_config) {
+  SafeMap m;
+  m.zones = potentialRiskZones(grid, zone_config);
+  m.risk = riskRegions(grid, adversaries);
+  m.grid = updateSafe(grid, MaskView{m.zones.data()}, MaskView{m.risk.data()}, update_config);
+  return m;
+}
+
+}  // namespace bodyguards

@@ -1,0 +1,207 @@
+#include "bodyguards/core/visibility.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace bodyguards {
+
+namespace {
+
+/// Offsets of every cell of a disc and, per offset, the cells its sight line crosses
+/// strictly between the centre and the offset. Built once per radius and shared.
+struct DiscTemplate {
+  std::vector<int> dx;
+  std::vector<int> dy;
+  std::vector<int> ray_begin;  // rays of offset k are ray_x/ray_y[ray_begin[k] .. ray_begin[k+1])
+  std::vector<int> ray_x;
+  std::vector<int> ray_y;
+};
+
+/// Cells crossed by the segment between the centres of (0,0) and (dx,dy), exclusive of both.
+/// Exact grid traversal in integer arithmetic; an exact corner crossing steps diagonally.
+void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y) {
+  const int ax = std::abs(dx);
+  const int ay = std::abs(dy);
+  const int sx = dx > 0 ? 1 : -1;
+  const int sy = dy > 0 ? 1 : -1;
+  int x = 0;
+  int y = 0;
+  int kx = 1;
+  int ky = 1;
+  while (x != dx || y != dy) {
+    // The k-th vertical cell edge is crossed at t = (2k - 1) / (2 ax); compare the two.
+    const long long tx = static_cast<long long>(2 * kx - 1) * ay;
+    const long long ty = static_cast<long long>(2 * ky - 1) * ax;
+    const bool step_x = kx <= ax && (ky > ay || tx <= ty);
+    const bool step_y = ky <= ay && (kx > ax || ty <= tx);
+    if (step_x) {
+      x += sx;
+      ++kx;
+    }
+    if (step_y) {
+      y += sy;
+      ++ky;
+    }
+    if (x != dx || y != dy) {
+      out_x.push_back(x);
+      out_y.push_back(y);
+    }
+  }
+}
+
+std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells) {
+  auto t = std::make_shared<DiscTemplate>();
+  const int r = static_cast<int>(std::floor(radius_cells));
+  const double r2 = radius_cells * radius_cells;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy > r2) continue;
+      t->dx.push_back(dx);
+      t->dy.push_back(dy);
+      t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
+      traceRay(dx, dy, t->ray_x, t->ray_y);
+    }
+  }
+  t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
+  return t;
+}
+
+std::shared_ptr<const DiscTemplate> discTemplate(double radius_cells) {
+  static std::mutex mutex;
+  static std::map<long long, std::shared_ptr<const DiscTemplate>> cache;
+  const long long key = std::llround(radius_cells * 1e6);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 32) cache.clear();  // bounded: radii come from a few configs
+  auto t = buildTemplate(radius_cells);
+  cache.emplace(key, t);
+  return t;
+}
+
+constexpr double kMaxRadiusCells = 4096.0;
+
+double radiusInCells(const GridView& grid, double radius, const char* what) {
+  if (!(radius > 0.0) || !std::isfinite(radius)) {
+    throw CoreError(std::string(what) + ": must be a positive finite distance [m]");
+  }
+  const double cells = radius / grid.resolution();
+  if (cells > kMaxRadiusCells) {
+    throw CoreError(std::string(what) + ": " + std::to_string(radius) + " m is over " +
+                    std::to_string(static_cast<int>(kMaxRadiusCells)) + " cells");
+  }
+  return cells;
+}
+
+}  // namespace
+
+void LosConfig::validate() const {
+  if (!(radius > 0.0) || !std::isfinite(radius)) {
+    throw CoreError("radius: must be a positive finite distance [m]");
+  }
+}
+
+void ScanConfig::validate() const {
+  if (!(max_range > 0.0) || !std::isfinite(max_range)) {
+    throw CoreError("max_range: must be a positive finite distance [m]");
+  }
+}
+
+void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
+                MaskView restrict_to) {
+  grid.requireInside(center, "center");
+  if (out.size() != grid.size()) throw CoreError("out: mask size differs from the grid");
+  const auto t = discTemplate(radiusInCells(grid, radius, "radius"));
+  const std::int8_t* data = grid.data();
+  const int occ = grid.occupiedThreshold();
+  const std::size_t n = t->dx.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const int x = center.x + t->dx[k];
+    const int y = center.y + t->dy[k];
+    if (!grid.contains(x, y)) continue;
+    const std::size_t target = grid.index(x, y);
+    if (out[target]) continue;
+    if (!restrict_to.empty() && !restrict_to[target]) continue;
+    bool visible = true;
+    for (int r = t->ray_begin[k]; r < t->ray_begin[k + 1]; ++r) {
+      // Intermediate cells lie between two in-grid cells, hence inside the grid.
+      if (data[grid.index(center.x + t->ray_x[r], center.y + t->ray_y[r])] >= occ) {
+        visible = false;
+        break;
+      }
+    }
+    if (visible) out[target] = 1;
+  }
+}
+
+Mask losDisc(const GridView& grid, Cell center, const LosConfig& config) {
+  config.validate();
+  Mask out(grid.size(), 0);
+  addLosDisc(grid, center, config.radius, out);
+  return out;
+}
+
+Mask reveal(const GridView& grid, Cell center, double range) {
+  Mask out(grid.size(), 0);
+  addLosDisc(grid, center, range, out);
+  return out;
+}
+
+std::vector<double> scan(const GridView& grid, double x, double y,
+                         const std::vector<double>& angles, const ScanConfig& config) {
+  config.validate();
+  if (!std::isfinite(x) || !std::isfinite(y)) throw CoreError("pose: must be finite [m]");
+  const double res = grid.resolution();
+  // Continuous position in cell units.
+  const double px = (x - grid.originX()) / res;
+  const double py = (y - grid.originY()) / res;
+  const Cell start{static_cast<int>(std::floor(px)), static_cast<int>(std::floor(py))};
+  grid.requireInside(start, "pose");
+  const double max_cells = config.max_range / res;
+  std::vector<double> ranges(angles.size(), config.max_range);
+  for (std::size_t b = 0; b < angles.size(); ++b) {
+    const double a = angles[b];
+    if (!std::isfinite(a)) throw CoreError("angles: beam " + std::to_string(b) + " is not finite");
+    const double vx = std::cos(a);
+    const double vy = std::sin(a);
+    int cx = start.x;
+    int cy = start.y;
+    if (grid.isOccupied(grid.index(cx, cy))) {
+      ranges[b] = 0.0;
+      continue;
+    }
+    // Amanatides-Woo traversal: distance along the beam to the next vertical/horizontal edge.
+    const int step_x = vx > 0 ? 1 : -1;
+    const int step_y = vy > 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double dtx = vx != 0.0 ? std::abs(1.0 / vx) : inf;
+    const double dty = vy != 0.0 ? std::abs(1.0 / vy) : inf;
+    double tx = vx > 0 ? (cx + 1 - px) * dtx : (vx < 0 ? (px - cx) * dtx : inf);
+    double ty = vy > 0 ? (cy + 1 - py) * dty : (vy < 0 ? (py - cy) * dty : inf);
+    while (true) {
+      double t;
+      if (tx < ty) {
+        t = tx;
+        tx += dtx;
+        cx += step_x;
+      } else {
+        t = ty;
+        ty += dty;
+        cy += step_y;
+      }
+      if (t > max_cells || !grid.contains(cx, cy)) break;
+      if (grid.isOccupied(grid.index(cx, cy))) {
+        ranges[b] = t * res;
+        break;
+      }
+    }
+  }
+  return ranges;
+}
+
+}  // namespace bodyguards

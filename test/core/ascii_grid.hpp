@@ -1,0 +1,34 @@
+#pragma once
+// Tiny grids for tests, written as text: '.' free, '#' occupied, '?' unknown.
+// The first string is row 0 (the row at the map origin).
+
+#include <string>
+#include <vector>
+
+#include "bodyguards/core/grid.hpp"
+
+namespace bodyguards::test {
+
+struct AsciiGrid {
+  std::vector<std::int8_t> cells;
+  int width = 0;
+  int height = 0;
+  double resolution = 1.0;
+
+  AsciiGrid(const std::vector<std::string>& rows, double res = 1.0) : resolution(res) {
+    height = static_cast<int>(rows.size());
+    width = static_cast<int>(rows.front().size());
+    for (const std::string& r : rows) {
+      for (char c : r) cells.push_back(c == '#' ? kOccupied : (c == '?' ? kUnknown : kFree));
+    }
+  }
+  GridView view() const { return GridView(cells.data(), width, height, resolution); }
+};
+
+inline int countSet(const Mask& m) {
+  int n = 0;
+  for (auto v : m) n += v ? 1 : 0;
+  return n;
+}
+
+}  // namespace bodyguards::test

@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ascii_grid.hpp"
+#include "bodyguards/core/distance.hpp"
+
+using namespace bodyguards;
+using bodyguards::test::AsciiGrid;
+
+namespace {
+const double kInf = std::numeric_limits<double>::infinity();
+const double kSqrt2 = std::sqrt(2.0);
+}  // namespace
+
+TEST(DistanceField, CorridorDistancesAreStepCountsTimesResolution) {
+  const AsciiGrid g({
+      "#######",
+      ".......",
+      "#######",
+  }, 0.5);
+  const auto d = distanceField(g.view(), {0, 1});
+  for (int x = 0; x < 7; ++x) EXPECT_DOUBLE_EQ(d[g.view().index(x, 1)], 0.5 * x);
+  EXPECT_EQ(d[g.view().index(3, 0)], kInf);
+}
+
+TEST(DistanceField, DiagonalsCostSqrt2AndNeverCutCorners) {
+  const AsciiGrid g({
+      "...",
+      ".#.",
+      "...",
+  });
+  const auto d = distanceField(g.view(), {0, 0});
+  EXPECT_DOUBLE_EQ(d[g.view().index(1, 0)], 1.0);
+  EXPECT_DOUBLE_EQ(d[g.view().index(0, 2)], 2.0);
+  // The diagonal (1,0)->(2,1) would cut past the obstacle at (1,1): go round instead.
+  EXPECT_DOUBLE_EQ(d[g.view().index(2, 1)], 3.0);
+  EXPECT_DOUBLE_EQ(d[g.view().index(2, 2)], 4.0);
+  EXPECT_EQ(d[g.view().index(1, 1)], kInf);
+}
+
+TEST(DistanceField, OpenFieldUsesOctileDistance) {
+  const AsciiGrid g({
+      ".....",
+      ".....",
+      ".....",
+  });
+  const auto d = distanceField(g.view(), {0, 0});
+  EXPECT_NEAR(d[g.view().index(4, 2)], 2 * kSqrt2 + 2, 1e-12);
+}
+
+TEST(DistanceField, TraversalModesTreatUnknownDifferently) {
+  const AsciiGrid g({
+      "..?..",
+  });
+  const GridView v = g.view();
+  PathConfig known;
+  PathConfig unknown;
+  unknown.traversal = Traversal::UnknownFree;
+  EXPECT_EQ(distanceField(v, {0, 0}, known)[v.index(4, 0)], kInf);
+  EXPECT_DOUBLE_EQ(distanceField(v, {0, 0}, unknown)[v.index(4, 0)], 4.0);
+}
+
+TEST(DistanceField, BlockedMaskActsAsObstacle) {
+  const AsciiGrid g({
+      ".....",
+  });
+  Mask blocked(5, 0);
+  blocked[2] = 1;
+  const auto d = distanceField(g.view(), {0, 0}, {}, MaskView{blocked.data()});
+  EXPECT_EQ(d[4], kInf);
+  EXPECT_DOUBLE_EQ(d[1], 1.0);
+}
+
+TEST(DistanceField, MaxDistanceStopsTheSearch) {
+  const AsciiGrid g({"......"});
+  PathConfig cfg;
+  cfg.max_distance = 2.5;
+  const auto d = distanceField(g.view(), {0, 0}, cfg);
+  EXPECT_DOUBLE_EQ(d[2], 2.0);
+  EXPECT_EQ(d[3], kInf);
+}
+
+TEST(DistanceField, SourceOutsideTheGridThrows) {
+  const AsciiGrid g({"..."});
+  EXPECT_THROW(distanceField(g.view(), {3, 0}), CoreError);
+  EXPECT_THROW(distanceField(g.view(), {0, -1}), CoreError);
+}
+
+TEST(AStar, LengthEqualsDistanceFieldAndPathIsConnected) {
+  const AsciiGrid g({
+      "..........",
+      ".########.",
+      ".#......#.",
+      ".#.####.#.",
+      ".#.#..#.#.",
+      "...#..#...",
+  }, 0.2);
+  const GridView v = g.view();
+  const auto d = distanceField(v, {4, 4});
+  for (int y = 0; y < v.height(); ++y) {
+    for (int x = 0; x < v.width(); ++x) {
+      const GridPath p = astar(v, {4, 4}, {x, y});
+      const double expected = d[v.index(x, y)];
+      if (std::isinf(expected)) {
+        EXPECT_FALSE(p.found());
+        EXPECT_TRUE(std::isinf(p.length));
+        continue;
+      }
+      ASSERT_TRUE(p.found());
+      EXPECT_NEAR(p.length, expected, 1e-9);
+      EXPECT_EQ(p.cells.front(), (Cell{4, 4}));
+      EXPECT_EQ(p.cells.back(), (Cell{x, y}));
+      double len = 0.0;
+      for (std::size_t k = 1; k < p.cells.size(); ++k) {
+        const int dx = std::abs(p.cells[k].x - p.cells[k - 1].x);
+        const int dy = std::abs(p.cells[k].y - p.cells[k - 1].y);
+        ASSERT_LE(std::max(dx, dy), 1);
+        EXPECT_TRUE(v.isFree(v.index(p.cells[k])));
+        len += (dx + dy == 2 ? kSqrt2 : 1.0) * 0.2;
+      }
+      EXPECT_NEAR(len, p.length, 1e-9);
+    }
+  }
+}
+
+TEST(AStar, UnreachableGoalIsANormalResult) {
+  const AsciiGrid g({
+      "..#..",
+  });
+  const GridPath p = astar(g.view(), {0, 0}, {4, 0});
+  EXPECT_FALSE(p.found());
+  EXPECT_EQ(p.length, kInf);
+  const GridPath same = astar(g.view(), {0, 0}, {0, 0});
+  EXPECT_DOUBLE_EQ(same.length, 0.0);
+  EXPECT_EQ(same.cells.size(), 1u);
+}

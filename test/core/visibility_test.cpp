@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ascii_grid.hpp"
+#include "bodyguards/core/visibility.hpp"
+
+using namespace bodyguards;
+using bodyguards::test::AsciiGrid;
+using bodyguards::test::countSet;
+
+TEST(LosDisc, OpenDiscHoldsEveryCellWithinTheRadius) {
+  const AsciiGrid g(std::vector<std::string>(11, "..........."));
+  LosConfig cfg;
+  cfg.radius = 2.0;
+  const Mask m = losDisc(g.view(), {5, 5}, cfg);
+  // Cells with dx^2 + dy^2 <= 4: 1 + 4 + 4 + 4 = 13.
+  EXPECT_EQ(countSet(m), 13);
+  EXPECT_TRUE(m[g.view().index(7, 5)]);
+  EXPECT_FALSE(m[g.view().index(7, 6)]);
+}
+
+TEST(LosDisc, AWallBlocksSight) {
+  const AsciiGrid g({
+      ".......",
+      ".......",
+      "...#...",
+      "...#...",
+      "...#...",
+      ".......",
+      ".......",
+  });
+  LosConfig cfg;
+  cfg.radius = 3.0;
+  const GridView v = g.view();
+  const Mask m = losDisc(v, {1, 3}, cfg);
+  EXPECT_TRUE(m[v.index(2, 3)]);
+  EXPECT_TRUE(m[v.index(3, 3)]);   // the wall face itself is seen
+  EXPECT_FALSE(m[v.index(4, 3)]);  // behind the wall
+  EXPECT_TRUE(m[v.index(1, 0)]);   // round the side, in range
+}
+
+TEST(LosDisc, UnknownCellsDoNotBlockSight) {
+  const AsciiGrid g({"..???.."});
+  LosConfig cfg;
+  cfg.radius = 6.0;
+  const Mask m = losDisc(g.view(), {0, 0}, cfg);
+  EXPECT_EQ(countSet(m), 7);
+}
+
+TEST(LosDisc, RadiusScalesWithResolution) {
+  const AsciiGrid g(std::vector<std::string>(21, "....................."), 0.25);
+  LosConfig cfg;
+  cfg.radius = 1.0;  // 4 cells
+  const Mask m = losDisc(g.view(), {10, 10}, cfg);
+  EXPECT_TRUE(m[g.view().index(14, 10)]);
+  EXPECT_FALSE(m[g.view().index(15, 10)]);
+}
+
+TEST(LosDisc, DiscIsClippedAtTheGridEdge) {
+  const AsciiGrid g({"...", "..."});
+  LosConfig cfg;
+  cfg.radius = 10.0;
+  EXPECT_EQ(countSet(losDisc(g.view(), {0, 0}, cfg)), 6);
+  EXPECT_THROW(losDisc(g.view(), {3, 0}, cfg), CoreError);
+  cfg.radius = -1.0;
+  EXPECT_THROW(losDisc(g.view(), {0, 0}, cfg), CoreError);
+}
+
+TEST(Reveal, SeesRoomButNotNextRoom) {
+  const AsciiGrid g({
+      "#########",
+      "#...#...#",
+      "#...#...#",
+      "#...#...#",
+      "#########",
+  });
+  const GridView v = g.view();
+  const Mask m = reveal(v, {2, 2}, 20.0);
+  EXPECT_TRUE(m[v.index(1, 1)]);
+  EXPECT_TRUE(m[v.index(4, 2)]);
+  EXPECT_FALSE(m[v.index(6, 2)]);
+  EXPECT_TRUE(m[v.index(0, 0)]);  // corner of the room's own walls
+}
+
+TEST(Scan, RangesReachTheFirstOccupiedCell) {
+  const AsciiGrid g({
+      "##########",
+      "#........#",
+      "#........#",
+      "##########",
+  }, 0.5);
+  // Robot at x = 1.25 m, y = 1.0 m (on the edge between rows 1 and 2).
+  const std::vector<double> angles{0.0, M_PI, M_PI / 2};
+  ScanConfig cfg;
+  cfg.max_range = 10.0;
+  const auto r = scan(g.view(), 1.25, 0.75, angles, cfg);
+  EXPECT_NEAR(r[0], 4.5 - 1.25, 1e-9);  // wall column 9 starts at 4.5 m
+  EXPECT_NEAR(r[1], 1.25 - 0.5, 1e-9);  // wall column 0 ends at 0.5 m
+  EXPECT_NEAR(r[2], 1.5 - 0.75, 1e-9);  // wall row 3 starts at 1.5 m
+  cfg.max_range = 1.0;
+  const auto short_r = scan(g.view(), 1.25, 0.75, angles, cfg);
+  EXPECT_DOUBLE_EQ(short_r[0], 1.0);
+  EXPECT_NEAR(short_r[1], 0.75, 1e-9);
+}
+
+TEST(Scan, PoseOutsideTheGridThrows) {
+  const AsciiGrid g({"..."});
+  EXPECT_THROW(scan(g.view(), -1.0, 0.5, {0.0}), CoreError);
+  EXPECT_THROW(scan(g.view(), NAN, 0.5, {0.0}), CoreError);
+}
