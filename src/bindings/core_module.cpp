@@ -87,7 +87,13 @@ template <typename T>
 py::array adopt(std::vector<T>&& v, std::vector<py::ssize_t> shape, py::dtype dtype) {
   auto* heap = new std::vector<T>(std::move(v));
   py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array(dtype, shape, {}, heap->data(), owner);
+  std::vector<py::ssize_t> strides(shape.size());
+  py::ssize_t step = static_cast<py::ssize_t>(sizeof(T));
+  for (std::size_t k = shape.size(); k-- > 0;) {
+    strides[k] = step;
+    step *= shape[k];
+  }
+  return py::array(dtype, std::move(shape), std::move(strides), heap->data(), owner);
 }
 
 py::array adoptMask(Mask&& m, const GridView& g) {

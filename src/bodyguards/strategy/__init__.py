@@ -1,0 +1,1 @@
+"""The BodyGuards strategy: plain Python over numpy arrays; time is always an argument."""
