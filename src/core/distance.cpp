@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
-#include <queue>
 #include <string>
-#include <utility>
+
+#include "padded_grid.hpp"
 
 namespace bodyguards {
 
@@ -13,33 +12,85 @@ namespace {
 
 constexpr double kSqrt2 = 1.4142135623730951;
 
-struct Step {
-  int dx;
-  int dy;
-  bool diagonal;
+struct Entry {
+  double d;
+  int i;
 };
-constexpr Step kSteps[8] = {{1, 0, false},  {-1, 0, false}, {0, 1, false},  {0, -1, false},
-                            {1, 1, true},   {1, -1, true},  {-1, 1, true},  {-1, -1, true}};
 
-/// Calls visit(neighbour_index, is_diagonal) for every legal move out of cell (x, y).
+/// Calls visit(neighbour, dx, dy) for every legal move out of padded index i.
+/// A diagonal move needs both cells it cuts past to be passable.
 template <typename Visit>
-inline void forEachMove(const GridView& grid, int x, int y, Traversal t, MaskView blocked,
-                        Visit&& visit) {
-  for (const Step& s : kSteps) {
-    const int nx = x + s.dx;
-    const int ny = y + s.dy;
-    if (!grid.contains(nx, ny)) continue;
-    const std::size_t n = grid.index(nx, ny);
-    if (!passable(grid, n, t, blocked)) continue;
-    if (s.diagonal && (!passable(grid, grid.index(nx, y), t, blocked) ||
-                       !passable(grid, grid.index(x, ny), t, blocked))) {
-      continue;
-    }
-    visit(n, s.diagonal);
-  }
+inline void forEachMove(const std::uint8_t* pass, int w, int i, Visit&& visit) {
+  const int e = i + 1, west = i - 1, n = i + w, s = i - w;
+  const bool pe = pass[e], pw = pass[west], pn = pass[n], ps = pass[s];
+  if (pe) visit(e, 1, 0);
+  if (pw) visit(west, -1, 0);
+  if (pn) visit(n, 0, 1);
+  if (ps) visit(s, 0, -1);
+  if (pe && pn && pass[n + 1]) visit(n + 1, 1, 1);
+  if (pw && pn && pass[n - 1]) visit(n - 1, -1, 1);
+  if (pe && ps && pass[s + 1]) visit(s + 1, 1, -1);
+  if (pw && ps && pass[s - 1]) visit(s - 1, -1, -1);
 }
 
-using Entry = std::pair<double, int>;
+/// A growable buffer whose push has an inline fast path (std::vector's does not inline
+/// well here), reused across calls.
+template <typename T>
+class Buffer {
+ public:
+  void clear() { size_ = 0; }
+  std::size_t size() const { return size_; }
+  T& operator[](std::size_t k) { return data_[k]; }
+  void push(const T& v) {
+    if (size_ == data_.size()) data_.resize(std::max<std::size_t>(1024, 2 * data_.size()));
+    data_[size_++] = v;
+  }
+
+ private:
+  std::vector<T> data_;
+  std::size_t size_ = 0;
+};
+
+/// A FIFO over a reused buffer sized for the worst case: the head just advances.
+/// Each directed move relaxes at most once (only a cell's final pop relaxes), so one kind
+/// of step pushes at most 4 entries per cell.
+class Fifo {
+ public:
+  Fifo(std::vector<Entry>& buffer, std::size_t cells) {
+    if (buffer.size() < 4 * cells + 1) buffer.resize(4 * cells + 1);
+    items_ = buffer.data();
+  }
+  bool empty() const { return head_ == tail_; }
+  const Entry& front() const { return items_[head_]; }
+  void pop() { ++head_; }
+  void push(double d, int i) { items_[tail_++] = Entry{d, i}; }
+
+ private:
+  Entry* items_ = nullptr;
+  std::size_t head_ = 0;
+  std::size_t tail_ = 0;
+};
+
+/// Per-thread buffers reused across calls: planning calls these many times a second, and
+/// fresh multi-megabyte allocations would be paid again in page faults on every call.
+/// An A* queue entry: f = g + h [m] and the padded cell.
+struct OpenEntry {
+  double f;
+  int i;
+};
+
+/// Number of distinct reduced step costs c + h(next) - h(here) under the octile heuristic.
+constexpr int kReducedCosts = 6;
+
+struct Scratch {
+  std::vector<double> dist;
+  Buffer<OpenEntry> open[kReducedCosts];
+  std::vector<Entry> straight;
+  std::vector<Entry> diagonal;
+  std::vector<int> parent;
+  std::vector<std::uint8_t> closed;
+};
+thread_local Scratch scratch;
 
 }  // namespace
 
@@ -56,37 +107,63 @@ std::vector<double> distanceField(const GridView& grid, Cell source, const PathC
   const double inf = std::numeric_limits<double>::infinity();
   const double straight = grid.resolution();
   const double diagonal = grid.resolution() * kSqrt2;
-  std::vector<double> dist(grid.size(), inf);
+  const detail::PaddedPassability pad(grid, config.traversal, blocked);
+  const std::uint8_t* pass = pad.data();
+  const int w = pad.width();
+  Scratch& sc = scratch;  // one thread-local lookup, not one per access
+  std::vector<double>& dist = sc.dist;
+  dist.assign(pad.size(), inf);
   // Entries pushed through one kind of step arrive in non-decreasing order, so each
-  // FIFO stays sorted and the smaller front is always the global minimum.
-  std::deque<Entry> straight_queue;
-  std::deque<Entry> diagonal_queue;
-  const int s = static_cast<int>(grid.index(source));
+  // FIFO stays sorted and the smaller front is the global minimum: exact Dijkstra in O(n).
+  Fifo straight_q(sc.straight, pad.size());
+  Fifo diagonal_q(sc.diagonal, pad.size());
+  const int s = static_cast<int>(pad.padded(source.x, source.y));
   dist[s] = 0.0;
-  straight_queue.emplace_back(0.0, s);
-  while (!straight_queue.empty() || !diagonal_queue.empty()) {
-    std::deque<Entry>* q;
-    if (diagonal_queue.empty()) {
-      q = &straight_queue;
-    } else if (straight_queue.empty()) {
-      q = &diagonal_queue;
+  straight_q.push(0.0, s);
+  const double max_d = config.max_distance;
+  while (!straight_q.empty() || !diagonal_q.empty()) {
+    Fifo* q;
+    if (diagonal_q.empty()) {
+      q = &straight_q;
+    } else if (straight_q.empty()) {
+      q = &diagonal_q;
     } else {
-      q = straight_queue.front().first <= diagonal_queue.front().first ? &straight_queue
-                                                                        : &diagonal_queue;
+      q = straight_q.front().d <= diagonal_q.front().d ? &straight_q : &diagonal_q;
     }
-    const auto [d, i] = q->front();
-    q->pop_front();
-    if (d > dist[i]) continue;  // stale entry
-    const Cell c = grid.cell(i);
-    forEachMove(grid, c.x, c.y, config.traversal, blocked, [&](std::size_t n, bool diag) {
-      const double nd = d + (diag ? diagonal : straight);
-      if (nd < dist[n] && nd <= config.max_distance) {
+    const Entry e = q->front();
+    q->pop();
+    if (e.d > dist[e.i]) continue;  // stale
+    forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
+      const double nd = e.d + ((dx != 0 && dy != 0) ? diagonal : straight);
+      if (nd < dist[n] && nd <= max_d) {
         dist[n] = nd;
-        (diag ? diagonal_queue : straight_queue).emplace_back(nd, static_cast<int>(n));
+        ((dx != 0 && dy != 0) ? diagonal_q : straight_q).push(nd, n);
       }
     });
   }
-  return dist;
+  std::vector<double> out(grid.size());
+  for (int y = 0; y < grid.height(); ++y) {
+    std::copy_n(dist.begin() + static_cast<std::ptrdiff_t>(pad.padded(0, y)), grid.width(),
+                out.begin() + static_cast<std::ptrdiff_t>(grid.index(0, y)));
+  }
+  return out;
+}
+
+/// Which of the kReducedCosts FIFOs a move belongs to. With h = (max - min) + sqrt2 * min
+/// in cells (max/min of |dx|, |dy| to the goal), every move's reduced cost c + h' - h is
+/// a + b*sqrt2 for one of six integer pairs (a, b), so A* runs as Dijkstra on reduced
+/// costs with one FIFO per pair: each FIFO is sorted by f, as in distanceField().
+inline int reducedCostClass(int ax, int ay, int bx, int by, bool diagonal) {
+  const int a_here = std::max(ax, ay) - std::min(ax, ay);
+  const int b_here = std::min(ax, ay);
+  const int a_next = std::max(bx, by) - std::min(bx, by);
+  const int b_next = std::min(bx, by);
+  const int ra = (diagonal ? 0 : 1) + a_next - a_here;
+  const int rb = (diagonal ? 1 : 0) + b_next - b_here;
+  // (0,0) (2,-1) (-2,2) (0,1) (2,0) (0,2): indices 0..5
+  if (ra == 0) return rb == 0 ? 0 : (rb == 1 ? 3 : 5);
+  if (ra == 2) return rb == -1 ? 1 : 4;
+  return 2;
 }
 
 GridPath astar(const GridView& grid, Cell start, Cell goal, const PathConfig& config,
@@ -95,54 +172,76 @@ GridPath astar(const GridView& grid, Cell start, Cell goal, const PathConfig& co
   grid.requireInside(start, "start");
   grid.requireInside(goal, "goal");
   GridPath result;
-  const int s = static_cast<int>(grid.index(start));
-  const int g = static_cast<int>(grid.index(goal));
-  if (s == g) {
+  if (start == goal) {
     result.cells.push_back(start);
     result.length = 0.0;
     return result;
   }
-  if (!passable(grid, g, config.traversal, blocked)) return result;
+  if (!passable(grid, grid.index(goal), config.traversal, blocked)) return result;
 
+  const detail::PaddedPassability pad(grid, config.traversal, blocked);
+  const std::uint8_t* pass = pad.data();
+  const int w = pad.width();
   const double inf = std::numeric_limits<double>::infinity();
   const double res = grid.resolution();
   const double straight = res;
   const double diagonal = res * kSqrt2;
-  auto heuristic = [&](std::size_t i) {
-    const Cell c = grid.cell(i);
-    const int dx = std::abs(c.x - goal.x);
-    const int dy = std::abs(c.y - goal.y);
-    const int lo = std::min(dx, dy);
-    const int hi = std::max(dx, dy);
-    // Slightly shrunk so float rounding never makes it inadmissible.
-    return ((hi - lo) * straight + lo * diagonal) * (1.0 - 1e-12);
+  const int s = static_cast<int>(pad.padded(start.x, start.y));
+  const int g = static_cast<int>(pad.padded(goal.x, goal.y));
+  const int gx = g % w;
+  const int gy = g / w;
+  auto heuristic = [&](int ax, int ay) {
+    const int lo = std::min(ax, ay);
+    return ((std::max(ax, ay) - lo) + lo * kSqrt2) * res;
   };
-  std::vector<double> cost(grid.size(), inf);
-  std::vector<int> parent(grid.size(), -1);
-  std::vector<std::uint8_t> closed(grid.size(), 0);
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+
+  Scratch& sc = scratch;  // one thread-local lookup, not one per access
+  Buffer<OpenEntry>* queues = sc.open;
+  std::size_t heads[kReducedCosts] = {};
+  for (int k = 0; k < kReducedCosts; ++k) queues[k].clear();
+  std::vector<double>& cost = sc.dist;
+  std::vector<int>& parent = sc.parent;
+  std::vector<std::uint8_t>& closed = sc.closed;
+  cost.assign(pad.size(), inf);
+  parent.assign(pad.size(), -1);
+  closed.assign(pad.size(), 0);
   cost[s] = 0.0;
-  open.emplace(heuristic(s), s);
-  while (!open.empty()) {
-    const int i = open.top().second;
-    open.pop();
+  queues[0].push({heuristic(std::abs(s % w - gx), std::abs(s / w - gy)), s});
+  while (true) {
+    // The smallest front among the sorted FIFOs is the global minimum of f.
+    int best = -1;
+    double best_f = inf;
+    for (int k = 0; k < kReducedCosts; ++k) {
+      if (heads[k] < queues[k].size() && queues[k][heads[k]].f < best_f) {
+        best_f = queues[k][heads[k]].f;
+        best = k;
+      }
+    }
+    if (best < 0) break;
+    const int i = queues[best][heads[best]++].i;
     if (closed[i]) continue;
     closed[i] = 1;
     if (i == g) break;
-    const Cell c = grid.cell(i);
+    const int x = i % w;
+    const int y = i / w;
+    const int ax = std::abs(x - gx);
+    const int ay = std::abs(y - gy);
     const double ci = cost[i];
-    forEachMove(grid, c.x, c.y, config.traversal, blocked, [&](std::size_t n, bool diag) {
+    forEachMove(pass, w, i, [&](int n, int dx, int dy) {
       if (closed[n]) return;
+      const bool diag = dx != 0 && dy != 0;
       const double nc = ci + (diag ? diagonal : straight);
       if (nc < cost[n]) {
         cost[n] = nc;
         parent[n] = i;
-        open.emplace(nc + heuristic(n), static_cast<int>(n));
+        const int bx = std::abs(x + dx - gx);
+        const int by = std::abs(y + dy - gy);
+        queues[reducedCostClass(ax, ay, bx, by, diag)].push({nc + heuristic(bx, by), n});
       }
     });
   }
   if (!closed[g]) return result;
-  for (int i = g; i != -1; i = parent[i]) result.cells.push_back(grid.cell(i));
+  for (int i = g; i != -1; i = parent[i]) result.cells.push_back({i % w - 1, i / w - 1});
   std::reverse(result.cells.begin(), result.cells.end());
   result.length = cost[g];
   return result;

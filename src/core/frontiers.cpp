@@ -10,15 +10,6 @@ namespace {
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
-bool touchesUnknown(const GridView& grid, int x, int y) {
-  for (int k = 0; k < 8; ++k) {
-    const int nx = x + kDx[k];
-    const int ny = y + kDy[k];
-    if (grid.contains(nx, ny) && grid.isUnknown(grid.index(nx, ny))) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 void FrontierConfig::validate() const {
@@ -29,16 +20,38 @@ void FrontierConfig::validate() const {
 }
 
 Mask frontierMask(const GridView& grid, bool ignore_border) {
-  Mask mask(grid.size(), 0);
+  // Separable 3x3 dilation of the unknown mask, then AND with free: branch-free passes
+  // over rows that the compiler vectorises.
   const int w = grid.width();
   const int h = grid.height();
+  const std::int8_t* data = grid.data();
+  const int occ = grid.occupiedThreshold();
+  std::vector<std::uint8_t> across(grid.size());  // unknown in the cell or a row neighbour
   for (int y = 0; y < h; ++y) {
+    const std::int8_t* row = data + static_cast<std::size_t>(y) * w;
+    std::uint8_t* out = across.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      const std::size_t i = grid.index(x, y);
-      if (!grid.isFree(i)) continue;
-      if (ignore_border && grid.onBorder(x, y)) continue;
-      if (touchesUnknown(grid, x, y)) mask[i] = 1;
+      const std::uint8_t here = row[x] < 0;
+      const std::uint8_t left = x > 0 && row[x - 1] < 0;
+      const std::uint8_t right = x + 1 < w && row[x + 1] < 0;
+      out[x] = here | left | right;
     }
+  }
+  Mask mask(grid.size(), 0);
+  for (int y = 0; y < h; ++y) {
+    const std::int8_t* row = data + static_cast<std::size_t>(y) * w;
+    const std::uint8_t* mid = across.data() + static_cast<std::size_t>(y) * w;
+    const std::uint8_t* below = y > 0 ? mid - w : mid;
+    const std::uint8_t* above = y + 1 < h ? mid + w : mid;
+    std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t is_free = row[x] >= 0 && row[x] < occ;
+      out[x] = is_free & (below[x] | mid[x] | above[x]);
+    }
+  }
+  if (ignore_border) {
+    for (int x = 0; x < w; ++x) mask[grid.index(x, 0)] = mask[grid.index(x, h - 1)] = 0;
+    for (int y = 0; y < h; ++y) mask[grid.index(0, y)] = mask[grid.index(w - 1, y)] = 0;
   }
   return mask;
 }
