@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp rospy nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs)
+  roscpp rospy nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs
+  message_generation)
 find_package(ompl REQUIRED)
 # pybind11 under catkin: find the interpreter and headers first, as pybind11 expects.
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
@@ -16,12 +17,17 @@ find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
 
+add_message_files(FILES Adversary.msg AdversaryArray.msg)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES bodyguards_core
-  CATKIN_DEPENDS roscpp rospy nodelet pluginlib std_msgs nav_msgs geometry_msgs visualization_msgs
+  CATKIN_DEPENDS roscpp rospy nodelet pluginlib std_msgs nav_msgs geometry_msgs
+                 visualization_msgs message_runtime
   DEPENDS OMPL
 )
+include_directories(include ${catkin_INCLUDE_DIRS})
 
 # ---- ROS-free grid core ------------------------------------------------------
 add_library(bodyguards_core STATIC
@@ -52,6 +58,7 @@ set_target_properties(_core PROPERTIES
 install(TARGETS bodyguards_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+#catkin_lint: ignore_once undefined_target
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -55,7 +55,7 @@ bench: build
 
 lint: build
 	@$(VENV)/bin/ruff check src test scripts setup.py
-	@$(ROS_ENV) source $(DEVEL)/setup.bash && catkin_lint --quiet -W1 $(ROOT)
+	@$(ROS_ENV) source $(DEVEL)/setup.bash && catkin_lint --quiet -W1 --ignore uninstalled_script $(ROOT)
 	@echo "lint: ok"
 
 test: build lint

@@ -3,4 +3,9 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=["bodyguards", "bodyguards.bench", "bodyguards.strategy"], package_dir={"": "src"}))
+setup(
+    **generate_distutils_setup(
+        packages=["bodyguards", "bodyguards.bench", "bodyguards.strategy"],
+        package_dir={"": "src"},
+    )
+)

@@ -15,6 +15,19 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
+    grids = []
+    for item in text.split(","):
+        try:
+            w, h = (int(v) for v in item.lower().split("x"))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got {item!r}") from None
+        if w < 8 or h < 8:
+            raise argparse.ArgumentTypeError(f"grid {item!r} is smaller than 8x8")
+        grids.append((w, h))
+    return tuple(grids)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``bodyguards`` argument parser."""
     parser = argparse.ArgumentParser(prog="bodyguards", description=__doc__)
@@ -27,6 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
     core.add_argument("--json", action="store_true", help="print records as JSON")
     core.add_argument("--repeats", type=_positive_int, default=50, help="timed calls per figure")
     core.add_argument("--seed", type=int, default=0, help="seed of the synthetic grids")
+    core.add_argument("--grids", type=_grid_list, default=None,
+                      help="comma-separated WIDTHxHEIGHT list (default 250x250,325x285,500x500)")
     return parser
 
 

@@ -12,6 +12,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import Tuple
 
 import numpy as np
 
@@ -21,7 +22,7 @@ UNKNOWN = -1
 FREE = 0
 OCCUPIED = 100
 
-Point = tuple[float, float]
+Point = Tuple[float, float]
 
 
 class Traversal(Enum):

@@ -37,7 +37,9 @@ Mask riskRegions(const GridView& grid, const std::vector<Adversary>& adversaries
 std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& config) {
   config.validate();
   const Mask boundary = frontierMask(grid, config.ignore_border);
-  const int block = std::max(1, static_cast<int>(std::lround(config.sample_step / grid.resolution())));
+  // Clamped before rounding: a step beyond the grid just means one sample per grid.
+  const double step_cells = std::min(config.sample_step / grid.resolution(), 1e6);
+  const int block = std::max(1, static_cast<int>(std::lround(step_cells)));
   const int bw = (grid.width() + block - 1) / block;
   const int bh = (grid.height() + block - 1) / block;
   std::vector<std::uint8_t> taken(static_cast<std::size_t>(bw) * bh, 0);

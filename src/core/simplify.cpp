@@ -138,6 +138,21 @@ std::vector<Cell> dropCollinear(const std::vector<Cell>& cells) {
   return out;
 }
 
+/// Greedy string pulling: from each kept vertex jump to the farthest later vertex in sight
+/// (scanning forward until sight fails). Never longer, by the triangle inequality.
+template <typename Pass>
+std::vector<Point2> pullString(const GridView& grid, const std::vector<Point2>& v, const Pass& pass) {
+  std::vector<Point2> out{v.front()};
+  std::size_t i = 0;
+  while (i + 1 < v.size()) {
+    std::size_t j = i + 1;
+    while (j + 1 < v.size() && walkSegment(grid, v[i], v[j + 1], pass)) ++j;
+    out.push_back(v[j]);
+    i = j;
+  }
+  return out;
+}
+
 void silenceOmpl() {
   static std::once_flag once;
   std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
@@ -184,17 +199,9 @@ WorldPath simplifyPath(const GridView& grid, const std::vector<Cell>& cells,
     return out;
   }
 
-  // Greedy string pulling: from each kept vertex jump to the farthest vertex in sight.
   std::vector<Point2> v;
   for (const Cell& c : dropCollinear(cells)) v.push_back(grid.center(c));
-  std::vector<Point2> greedy{v.front()};
-  std::size_t i = 0;
-  while (i + 1 < v.size()) {
-    std::size_t j = i + 1;
-    while (j + 1 < v.size() && walkSegment(grid, v[i], v[j + 1], pass)) ++j;
-    greedy.push_back(v[j]);
-    i = j;
-  }
+  const std::vector<Point2> greedy = pullString(grid, v, pass);
   out.points = greedy;
   out.length = polylineLength(greedy);
   if (config.shortcut_attempts == 0 || greedy.size() <= 2) return out;
@@ -231,6 +238,8 @@ WorldPath simplifyPath(const GridView& grid, const std::vector<Cell>& cells,
   for (std::size_t k = 0; k < path.getStateCount(); ++k) {
     refined.push_back(GridMotionValidator::toPoint(path.getState(k)));
   }
+  // OMPL's shortcuts insert interpolated vertices; pull the string once more to drop them.
+  refined = pullString(grid, refined, pass);
   const double refined_length = polylineLength(refined);
   if (refined_length <= out.length) {
     out.points = std::move(refined);

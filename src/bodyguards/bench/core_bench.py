@@ -157,7 +157,7 @@ def format_table(records: list[Record]) -> str:
 
 def main(args) -> int:
     """Entry point of ``bodyguards bench core``."""
-    records = run(repeats=args.repeats, seed=args.seed)
+    records = run(repeats=args.repeats, grids=args.grids or GRIDS, seed=args.seed)
     if args.json:
         print(json.dumps([asdict(r) for r in records], indent=1))
     else:

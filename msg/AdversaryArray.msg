@@ -1,0 +1,3 @@
+# The adversaries an agent knows of.
+Header header
+bodyguards/Adversary[] adversaries

@@ -1,0 +1,62 @@
+"""eq:next-frontier: the robot's frontier cost trades its own travel against the operator's."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from bodyguards import core
+from bodyguards.strategy.frontier_cost import FrontierWeights, next_frontier_costs
+from conftest import ascii_grid
+
+# A corridor with unexplored ends: west (near the robot) and east (towards the goal).
+GRID_ROWS = [
+    "######################",
+    "??..................??",
+    "??..................??",
+    "??..................??",
+    "######################",
+]
+
+
+def corridor() -> core.GridMap:
+    return ascii_grid(GRID_ROWS)
+
+
+ROBOT = (3.5, 2.5)
+OPERATOR = (8.5, 2.5)
+GOAL = (21.5, 2.5)
+
+
+def test_costs_combine_robot_distance_and_via_distance():
+    costs = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, weights=FrontierWeights(1.0, 1.0),
+                                risk_range=2.0, sample_step=1.0)
+    assert len(costs) >= 2
+    for c in costs:
+        assert c.cost == pytest.approx(c.robot_distance + c.via_distance)
+    assert costs == sorted(costs, key=lambda c: c.cost)
+
+
+def test_operator_progress_dominates_when_w2_is_large():
+    best = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, weights=FrontierWeights(0.01, 1.0),
+                               risk_range=2.0, sample_step=1.0)[0]
+    assert best.frontier.centroid[0] > 15  # the east end, towards the goal
+
+
+def test_robot_travel_dominates_when_w1_is_large():
+    best = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, weights=FrontierWeights(1.0, 0.01),
+                               risk_range=2.0, sample_step=1.0)[0]
+    assert best.frontier.centroid[0] < 8  # the near, west end
+
+
+def test_frontier_behind_a_known_risk_region_is_unreachable_for_the_operator():
+    adversary = core.Adversary((12.5, 2.5), 3.0)
+    costs = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, [adversary], risk_range=2.0, sample_step=1.0)
+    east = [c for c in costs if c.frontier.centroid[0] > 15]
+    assert east and all(math.isinf(c.via_distance) for c in east)
+
+
+def test_weights_must_be_positive():
+    with pytest.raises(ValueError, match="weights"):
+        FrontierWeights(0.0, 1.0)
