@@ -7,8 +7,11 @@ VENV=$2
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RESULTS=$(mktemp -d)
 trap 'rm -rf "$RESULTS"' EXIT
+# catkin's setup scripts read unset variables: source them without nounset.
+set +u
 # shellcheck disable=SC1091
 source "$DEVEL/setup.bash"
+set -u
 export PATH="$VENV/bin:$PATH"
 
 failed_suites=()
