@@ -71,12 +71,18 @@ std::vector<std::int8_t> updateSafe(const GridView& grid, MaskView zones, MaskVi
                                     const UpdateSafeConfig& config) {
   config.validate();
   std::vector<std::int8_t> out(grid.data(), grid.data() + grid.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (risk[i]) {
-      out[i] = config.unsafe_value;
-    } else if (zones[i] && grid.isFree(i)) {
-      out[i] = kUnknown;
+  const std::size_t n = out.size();
+  const int occ = grid.occupiedThreshold();
+  // Separate branch-free passes: zones first, then risk, which wins where both are set.
+  if (!zones.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool to_unknown = zones.data[i] != 0 && out[i] >= 0 && out[i] < occ;
+      out[i] = to_unknown ? kUnknown : out[i];
     }
+  }
+  if (!risk.empty()) {
+    const std::int8_t unsafe = config.unsafe_value;
+    for (std::size_t i = 0; i < n; ++i) out[i] = risk.data[i] != 0 ? unsafe : out[i];
   }
   return out;
 }
