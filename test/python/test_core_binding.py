@@ -147,7 +147,7 @@ def test_simplified_path_is_shorter_and_stays_in_known_free_space():
     points, length = core.simplify_path(grid, path.cells)
     assert length <= path.length
     assert len(points) < len(path.cells)
-    for a, b in zip(points[:-1], points[1:], strict=True):
+    for a, b in zip(points[:-1], points[1:]):
         assert core.segment_passable(grid, a, b)
 
 

@@ -41,7 +41,7 @@ def sampled_cells(grid: core.GridMap, a, b, samples: int = 400) -> set[tuple[int
     ys = a[1] + (b[1] - a[1]) * t
     cx = np.floor((xs - grid.origin[0]) / grid.resolution).astype(int)
     cy = np.floor((ys - grid.origin[1]) / grid.resolution).astype(int)
-    return set(zip(cx.tolist(), cy.tolist(), strict=True))
+    return set(zip(cx.tolist(), cy.tolist()))
 
 
 @SETTINGS
@@ -63,7 +63,7 @@ def test_astar_matches_distance_field_and_uses_passable_cells(data, traversal):
     assert path.length == expected or math.isclose(path.length, expected, rel_tol=1e-12)
     ok = passable(grid, traversal, blocked)
     steps = 0.0
-    for (x0, y0), (x1, y1) in zip(path.cells[:-1].tolist(), path.cells[1:].tolist(), strict=True):
+    for (x0, y0), (x1, y1) in zip(path.cells[:-1].tolist(), path.cells[1:].tolist()):
         dx, dy = x1 - x0, y1 - y0
         assert max(abs(dx), abs(dy)) == 1
         assert ok[y1, x1]
@@ -125,7 +125,7 @@ def test_simplified_paths_are_passable_and_never_longer(data):
     np.testing.assert_allclose(points[0], start)
     np.testing.assert_allclose(points[-1], goal)
     free = grid.known_free()
-    for a, b in zip(points[:-1], points[1:], strict=True):
+    for a, b in zip(points[:-1], points[1:]):
         assert core.segment_passable(grid, a, b)
         assert all(free[cy, cx] for cx, cy in sampled_cells(grid, a, b))
 
