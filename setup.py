@@ -5,7 +5,7 @@ from setuptools import setup
 
 setup(
     **generate_distutils_setup(
-        packages=["bodyguards", "bodyguards.bench", "bodyguards.strategy"],
+        packages=["bodyguards", "bodyguards.bench", "bodyguards.sim", "bodyguards.strategy"],
         package_dir={"": "src"},
     )
 )

@@ -273,17 +273,18 @@ PYBIND11_MODULE(_core, m) {
     return adoptMask(std::move(mask), g.view);
   }, py::arg("grid"), py::arg("adversary_cells"), py::arg("risk_ranges"));
 
-  auto zoneConfig = [](double risk_range, double sample_step, bool ignore_border) {
+  auto zoneConfig = [](double risk_range, double sample_step, bool ignore_border, int min_cluster_size) {
     RiskZoneConfig cfg;
     cfg.risk_range = risk_range;
     cfg.sample_step = sample_step;
     cfg.ignore_border = ignore_border;
+    cfg.min_cluster_size = min_cluster_size;
     return cfg;
   };
 
   m.def("sample_boundary", [zoneConfig](const PyGrid& g, double risk_range, double sample_step,
-                                        bool ignore_border) {
-    const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border);
+                                        bool ignore_border, int min_cluster_size) {
+    const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border, min_cluster_size);
     std::vector<Cell> cells;
     {
       py::gil_scoped_release release;
@@ -291,11 +292,12 @@ PYBIND11_MODULE(_core, m) {
     }
     return cellsArray(cells);
   }, py::arg("grid"), py::arg("risk_range") = 3.0, py::arg("sample_step") = 0.4,
-     py::arg("ignore_border") = true);
+     py::arg("ignore_border") = true, py::arg("min_cluster_size") = 1);
 
   m.def("potential_risk_zones", [zoneConfig](const PyGrid& g, double risk_range,
-                                             double sample_step, bool ignore_border) {
-    const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border);
+                                             double sample_step, bool ignore_border,
+                                             int min_cluster_size) {
+    const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border, min_cluster_size);
     Mask mask;
     {
       py::gil_scoped_release release;
@@ -303,7 +305,7 @@ PYBIND11_MODULE(_core, m) {
     }
     return adoptMask(std::move(mask), g.view);
   }, py::arg("grid"), py::arg("risk_range") = 3.0, py::arg("sample_step") = 0.4,
-     py::arg("ignore_border") = true);
+     py::arg("ignore_border") = true, py::arg("min_cluster_size") = 1);
 
   m.def("update_safe", [](const PyGrid& g, const py::object& zones, const py::object& risk,
                           int unsafe_value) {
@@ -324,9 +326,10 @@ PYBIND11_MODULE(_core, m) {
      py::arg("unsafe_value") = 100);
 
   m.def("safe_map", [zoneConfig](const PyGrid& g, const py::handle& cells, const py::handle& ranges,
-                                 double risk_range, double sample_step, bool ignore_border) {
+                                 double risk_range, double sample_step, bool ignore_border,
+                                 int min_cluster_size) {
     const std::vector<Adversary> adv = adversariesArg(cells, ranges);
-    const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border);
+    const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border, min_cluster_size);
     SafeMap sm;
     {
       py::gil_scoped_release release;
@@ -338,7 +341,7 @@ PYBIND11_MODULE(_core, m) {
                           adoptMask(std::move(sm.risk), g.view), safe);
   }, py::arg("grid"), py::arg("adversary_cells"), py::arg("risk_ranges"),
      py::arg("risk_range") = 3.0, py::arg("sample_step") = 0.4, py::arg("ignore_border") = true,
-     "(zones, risk, safe_grid) of eq:map-update.");
+     py::arg("min_cluster_size") = 1, "(zones, risk, safe_grid) of eq:map-update.");
 
   m.def("simplify_path", [](const PyGrid& g, const py::handle& cells_obj, Traversal t,
                             int shortcut_attempts, std::uint32_t seed, const py::object& blocked) {

@@ -1,4 +1,4 @@
-"""Command line: ``bodyguards bench core [--json]``."""
+"""Command line: ``bodyguards run|check|bench``."""
 
 from __future__ import annotations
 
@@ -42,7 +42,31 @@ def build_parser() -> argparse.ArgumentParser:
     core.add_argument("--seed", type=int, default=0, help="seed of the synthetic grids")
     core.add_argument("--grids", type=_grid_list, default=None,
                       help="comma-separated WIDTHxHEIGHT list (default 250x250,325x285,500x500)")
+    sim = suites.add_parser("sim", help="simulator speed: simulated seconds per wall second")
+    sim.add_argument("--mission", default=None, help="mission YAML (default worlds/office.yaml)")
+    sim.add_argument("--robots", type=_positive_int, default=3)
+    sim.add_argument("--seed", type=int, default=0)
+    sim.add_argument("--sim-time", type=float, default=600.0, help="simulated time limit [s]")
+    sim.add_argument("--json", action="store_true")
+
+    run = commands.add_parser("run", help="run one mission in the embedded simulator")
+    run.add_argument("mission", help="mission YAML file")
+    run.add_argument("--method", default="reference", choices=sorted(_methods()))
+    run.add_argument("--robots", type=_positive_int, default=None, help="overrides the mission's count")
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--out", default="results", help="output folder (summary.json)")
+    run.add_argument("--comm-range", type=float, default=None, help="[m], inf for full communication")
+    run.add_argument("--operator-speed", type=float, default=None, help="[m/s]")
+
+    check = commands.add_parser("check", help="load and validate a mission; print what it holds")
+    check.add_argument("mission", help="mission YAML file")
     return parser
+
+
+def _methods():
+    from bodyguards.sim.command import METHODS
+
+    return METHODS
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -52,6 +76,16 @@ def main(argv: list[str] | None = None) -> int:
         from bodyguards.bench import core_bench
 
         return core_bench.main(args)
+    if args.command == "bench" and args.suite == "sim":
+        from bodyguards.bench import sim_bench
+
+        return sim_bench.main(args)
+    from bodyguards.sim import command
+
+    if args.command == "run":
+        return command.run_main(args)
+    if args.command == "check":
+        return command.check_main(args)
     return 2
 
 

@@ -284,17 +284,26 @@ def risk_regions(grid: GridMap, adversaries: Iterable[Adversary]) -> np.ndarray:
 
 
 def sample_boundary(
-    grid: GridMap, sample_step: float = 0.4, ignore_border: bool = True
+    grid: GridMap, sample_step: float = 0.4, ignore_border: bool = True, min_cluster_size: int = 1
 ) -> np.ndarray:
     """The boundary points of ``eq:TEZ``: ``(N, 2)`` ``[x, y]`` cells."""
-    return _core.sample_boundary(grid._grid, 3.0, float(sample_step), bool(ignore_border))
+    return _core.sample_boundary(grid._grid, 3.0, float(sample_step), bool(ignore_border), int(min_cluster_size))
 
 
 def potential_risk_zones(
-    grid: GridMap, risk_range: float = 3.0, sample_step: float = 0.4, ignore_border: bool = True
+    grid: GridMap,
+    risk_range: float = 3.0,
+    sample_step: float = 0.4,
+    ignore_border: bool = True,
+    min_cluster_size: int = 1,
 ) -> np.ndarray:
-    """Potential risk zones ``Z_h`` (``def:TEZ``) of the known region of ``grid``."""
-    return _core.potential_risk_zones(grid._grid, float(risk_range), float(sample_step), bool(ignore_border))
+    """Potential risk zones ``Z_h`` (``def:TEZ``) of the known region of ``grid``.
+
+    Frontier clusters smaller than ``min_cluster_size`` cells give no boundary points.
+    """
+    return _core.potential_risk_zones(
+        grid._grid, float(risk_range), float(sample_step), bool(ignore_border), int(min_cluster_size)
+    )
 
 
 def update_safe(
@@ -316,11 +325,12 @@ def safe_map(
     risk_range: float = 3.0,
     sample_step: float = 0.4,
     ignore_border: bool = True,
+    min_cluster_size: int = 1,
 ) -> SafeMap:
     """``Z_h``, ``D_h`` and the safe map of ``eq:map-update`` in one call."""
     cells, ranges = _adversary_arrays(grid, adversaries)
     zones, risk, safe = _core.safe_map(
-        grid._grid, cells, ranges, float(risk_range), float(sample_step), bool(ignore_border)
+        grid._grid, cells, ranges, float(risk_range), float(sample_step), bool(ignore_border), int(min_cluster_size)
     )
     return SafeMap(zones, risk, grid.with_data(safe))
 

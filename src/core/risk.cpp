@@ -16,6 +16,9 @@ void RiskZoneConfig::validate() const {
   if (!(sample_step > 0.0) || !std::isfinite(sample_step)) {
     throw CoreError("sample_step: must be a positive finite distance [m]");
   }
+  if (min_cluster_size < 1) {
+    throw CoreError("min_cluster_size: must be >= 1 [cells], got " + std::to_string(min_cluster_size));
+  }
 }
 
 void UpdateSafeConfig::validate() const {
@@ -36,7 +39,16 @@ Mask riskRegions(const GridView& grid, const std::vector<Adversary>& adversaries
 
 std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& config) {
   config.validate();
-  const Mask boundary = frontierMask(grid, config.ignore_border);
+  Mask boundary = frontierMask(grid, config.ignore_border);
+  if (config.min_cluster_size > 1) {
+    FrontierConfig fc;
+    fc.ignore_border = config.ignore_border;
+    fc.min_cluster_size = config.min_cluster_size;
+    std::fill(boundary.begin(), boundary.end(), 0);
+    for (const Frontier& f : findFrontiers(grid, fc)) {
+      for (int i : f.cells) boundary[i] = 1;
+    }
+  }
   // Clamped before rounding: a step beyond the grid just means one sample per grid.
   const double step_cells = std::min(config.sample_step / grid.resolution(), 1e6);
   const int block = std::max(1, static_cast<int>(std::lround(step_cells)));

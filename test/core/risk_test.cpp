@@ -114,3 +114,22 @@ TEST(SafeMap, ComputesZonesRiskAndTheSafeGridTogether) {
   EXPECT_EQ(sm.grid[g.view().index(8, 2)], kOccupied);
   EXPECT_EQ(sm.grid[g.view().index(5, 1)], kFree);
 }
+
+TEST(PotentialRiskZones, SmallFrontierClustersCanBeIgnored) {
+  // One unseen wall corner leaves a single frontier cell at (3, 1).
+  const AsciiGrid g({
+      "#####?",
+      "#....#",
+      "#....#",
+      "#....#",
+      "######",
+  });
+  RiskZoneConfig cfg;
+  cfg.risk_range = 2.0;
+  cfg.sample_step = 1.0;
+  EXPECT_GT(countSet(potentialRiskZones(g.view(), cfg)), 0);
+  cfg.min_cluster_size = 2;
+  EXPECT_EQ(countSet(potentialRiskZones(g.view(), cfg)), 0);
+  cfg.min_cluster_size = 0;
+  EXPECT_THROW(cfg.validate(), CoreError);
+}

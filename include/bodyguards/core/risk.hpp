@@ -24,6 +24,9 @@ struct RiskZoneConfig {
   double sample_step = 0.4;
   /// @brief Skip boundary points on the grid's outermost cells (the workspace boundary).
   bool ignore_border = true;
+  /// @brief Frontier clusters smaller than this give no boundary points [cells], >= 1:
+  /// lets callers ignore single unseen wall corners, which would otherwise stay frontiers.
+  int min_cluster_size = 1;
   void validate() const;
 };
 

@@ -1,0 +1,1 @@
+"""Embedded mission simulator: ground truth, sensing, communication, safety, metrics."""

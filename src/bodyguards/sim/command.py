@@ -1,0 +1,109 @@
+"""``bodyguards run`` and ``bodyguards check``: missions from the command line."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Callable, Dict
+
+from bodyguards.sim.metrics import summary
+from bodyguards.sim.reference import ReferenceStrategy
+from bodyguards.sim.runner import build_simulation
+
+METHODS: Dict[str, Callable[[], object]] = {"reference": ReferenceStrategy}
+
+
+def _load(path: str):
+    from bodyguards.world.errors import WorldError
+    from bodyguards.world.mission import load_mission
+
+    try:
+        return load_mission(path)
+    except (WorldError, OSError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return None
+
+
+def check_main(args) -> int:
+    """Loads and validates a mission; prints what it holds."""
+    from bodyguards.world.mission import mission_summary
+
+    mission = _load(args.mission)
+    if mission is None:
+        return 1
+    print(mission_summary(mission))
+    return 0
+
+
+def _progress(limit: float):
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm is in requirements.txt
+        return None, None
+    bar = tqdm(total=round(limit), unit="s sim", file=sys.stderr, leave=False, disable=not sys.stderr.isatty())
+    state = {"done": 0}
+
+    def update(t: float) -> None:
+        step = int(t) - state["done"]
+        if step > 0:
+            bar.update(step)
+            state["done"] += step
+
+    return update, bar
+
+
+def run_main(args) -> int:
+    """Runs one mission and writes ``summary.json``."""
+    mission = _load(args.mission)
+    if mission is None:
+        return 1
+    strategy = METHODS[args.method]()
+    try:
+        sim = build_simulation(mission, strategy, seed=args.seed, robots=args.robots,
+                               comm_range=args.comm_range, operator_speed=args.operator_speed)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 1
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    update, bar = _progress(sim.config.time_limit)
+    t0 = time.perf_counter()
+    try:
+        sim.run(progress=update)
+    except KeyboardInterrupt:
+        print("interrupted: writing what was measured so far", file=sys.stderr)
+    finally:
+        if bar is not None:
+            bar.close()
+        result = summary(sim, time.perf_counter() - t0)
+        (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
+    print(format_summary(result))
+    print(f"wrote {out / 'summary.json'}")
+    return 0 if result["status"] in ("reached", "unreachable", "timeout") else 1
+
+
+def format_summary(result: dict) -> str:
+    """A two-column table of the headline figures."""
+    def fmt(v) -> str:
+        if v is None:
+            return "--"
+        return f"{v:.1f}" if isinstance(v, float) else str(v)
+
+    rows = [
+        ("status", result["status"]),
+        ("method", result["method"]),
+        ("robots", result["robots"]),
+        ("find time [s]", result["find_time_s"]),
+        ("reach time [s]", result["reach_time_s"]),
+        ("operator distance [m]", result["operator_distance_m"]),
+        ("return / meeting events", f"{result['return_events']} / {result['meeting_events']}"),
+        ("explored area [m2]", result["explored_area_m2"]),
+        ("explored fraction", f"{result['explored_fraction']:.2f}"),
+        ("operator received [m2]", result["operator_received_area_m2"]),
+        ("min adversary clearance [m]", result["min_adversary_clearance_m"]),
+        ("safety violations", result["safety_violations"]),
+        ("sim / wall time [s]", f"{result['sim_time_s']:.0f} / {result['wall_time_s']:.2f}"),
+    ]
+    return "\n".join(f"{k:<28} {fmt(v)}" for k, v in rows)

@@ -1,0 +1,230 @@
+"""The simulation loop (``alg:online`` in the embedded simulator)."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from bodyguards import core
+from bodyguards.sim import comm
+from bodyguards.sim.knowledge import Knowledge
+from bodyguards.sim.safety import SafetyMonitor
+from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
+
+GOAL_TOLERANCE = 0.5  # [m] the operator has reached p_G within this distance
+
+
+@dataclass
+class Agent:
+    """A simulated robot or the operator."""
+
+    view: AgentView
+    speed: float
+    heading: float = 0.0
+    turn_rate: float = math.inf
+    next_plan: float = 0.0
+    trajectory: List[Tuple[float, float, float]] = field(default_factory=list)
+    distance: float = 0.0
+    modes: List[Tuple[float, str]] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Event:
+    """A communication event: who, where, when; kind "meeting" (robots) or "return" (operator)."""
+
+    time: float
+    kind: str
+    agents: Tuple[str, str]
+    position: core.Point
+
+
+@dataclass
+class SimConfig:
+    """Simulation settings."""
+
+    dt: float = 0.5                 # [s] step
+    robot_plan_period: float = 2.0  # [s]
+    exchange_period: float = 2.0    # [s] between repeated exchanges of agents still in contact
+    time_limit: float = 3600.0      # [s]
+
+
+class Simulation:
+    """Runs one mission: ground truth, sensing, communication, motion, safety, strategy calls.
+
+    Args:
+        truth: ground-truth map (fully known).
+        start: where the operator and robots start [m].
+        robot_starts: one start point per robot [m].
+        adversaries: the static adversaries (unknown to every agent at start).
+        params: speeds and ranges.
+        strategy: the method under test.
+        config: simulation settings.
+    """
+
+    def __init__(self, truth: core.GridMap, start: core.Point, robot_starts: Sequence[core.Point],
+                 adversaries: Sequence[core.Adversary], params: MissionParams, strategy: Strategy,
+                 config: Optional[SimConfig] = None):
+        self.truth = truth
+        self.params = params
+        self.strategy = strategy
+        self.config = config or SimConfig()
+        self.adversaries = list(adversaries)
+        self.safety = SafetyMonitor(truth, self.adversaries)
+        self.t = 0.0
+        self.events: List[Event] = []
+        self.timings: Dict[str, List[float]] = {"robot_cycle": [], "operator_cycle": []}
+        self.find_time: Optional[float] = None
+        self.reach_time: Optional[float] = None
+        self.status: Optional[str] = None
+        self._last_exchange: Dict[Tuple[str, str], float] = {}
+        self._in_contact: Dict[Tuple[str, str], bool] = {}
+        self.operator = Agent(AgentView("operator", -1, start, Knowledge.unknown_like(truth), params),
+                              params.operator_speed)
+        self.robots = [
+            Agent(AgentView(f"robot_{i}", i, p, Knowledge.unknown_like(truth), params), params.robot_speed,
+                  turn_rate=params.turn_rate)
+            for i, p in enumerate(robot_starts)
+        ]
+        self.listeners: List[Callable[[Simulation], None]] = []
+
+    # ---- sensing and communication -------------------------------------------------
+    def _sense(self, robot: Agent) -> None:
+        view = robot.view
+        seen = core.reveal(self.truth, view.position, self.params.sensor_range)
+        view.knowledge.observe(self.truth, seen, self.t)
+        for k, a in enumerate(self.adversaries):
+            if k in view.knowledge.adversaries:
+                continue
+            # Detection needs range and line of sight, like the radio condition.
+            if comm.in_contact(self.truth, view.position, a.position, self.params.detection_range):
+                view.knowledge.adversaries[k] = a
+        if self.find_time is None:
+            gx, gy = self.truth.cell_of(self.params.goal)
+            if view.knowledge.grid.data[gy, gx] >= 0:
+                self.find_time = self.t
+
+    def _exchange(self, a: Agent, b: Agent) -> None:
+        key = (a.view.name, b.view.name)
+        contact = comm.in_contact(self.truth, a.view.position, b.view.position, self.params.comm_range)
+        was = self._in_contact.get(key, False)
+        self._in_contact[key] = contact
+        if not contact:
+            return
+        if was and self.t - self._last_exchange.get(key, -math.inf) < self.config.exchange_period:
+            return
+        self._last_exchange[key] = self.t
+        operator_involved = b is self.operator
+        if not was:
+            kind = "return" if operator_involved else "meeting"
+            self.events.append(Event(self.t, kind, key, a.view.position))
+        if operator_involved:
+            changed = b.view.knowledge.merge_from(a.view.knowledge)  # the operator learns only from robots
+            a.view.knowledge.merge_from(b.view.knowledge)
+            a.view.last_operator_contact = self.t
+            a.view.operator_news = OperatorNews(self.t, b.view.position, b.view.plan)
+            if changed:
+                b.next_plan = self.t  # new information: replan now
+        else:
+            a.view.knowledge.merge_from(b.view.knowledge)
+            b.view.knowledge.merge_from(a.view.knowledge)
+            newest = max((n for n in (a.view.operator_news, b.view.operator_news) if n is not None),
+                         key=lambda n: n.time, default=None)
+            a.view.operator_news = b.view.operator_news = newest
+            contact_time = max(a.view.last_operator_contact, b.view.last_operator_contact)
+            a.view.last_operator_contact = b.view.last_operator_contact = contact_time
+
+    # ---- motion --------------------------------------------------------------------
+    def _move(self, agent: Agent, dt: float) -> None:
+        view = agent.view
+        budget = agent.speed * dt
+        turn_budget = agent.turn_rate * dt
+        waypoints = list(view.plan.waypoints)
+        x, y = view.position
+        while waypoints and budget > 1e-9:
+            tx, ty = waypoints[0]
+            dx, dy = tx - x, ty - y
+            dist = math.hypot(dx, dy)
+            if dist < 1e-9:
+                waypoints.pop(0)
+                continue
+            if math.isfinite(agent.turn_rate):
+                want = math.atan2(dy, dx)
+                err = (want - agent.heading + math.pi) % (2 * math.pi) - math.pi
+                if abs(err) > 1e-6:
+                    turn = max(-turn_budget, min(turn_budget, err))
+                    agent.heading += turn
+                    turn_budget -= abs(turn)
+                    if abs(err - turn) > 1e-6:
+                        break  # still turning in place
+            step = min(budget, dist)
+            x += dx / dist * step
+            y += dy / dist * step
+            budget -= step
+            agent.distance += step
+            if step >= dist - 1e-9:
+                waypoints.pop(0)
+        view.position = (x, y)
+        view.plan = Plan(tuple(waypoints), view.plan.mode, view.plan.target)
+
+    # ---- planning ------------------------------------------------------------------
+    def _plan(self, agent: Agent, robot: bool) -> None:
+        t0 = time.perf_counter()
+        plan = (self.strategy.plan_robot if robot else self.strategy.plan_operator)(self.t, agent.view)
+        self.timings["robot_cycle" if robot else "operator_cycle"].append((time.perf_counter() - t0) * 1e3)
+        agent.view.plan = plan
+        if not agent.modes or agent.modes[-1][1] != plan.mode:
+            agent.modes.append((self.t, plan.mode))
+        period = self.config.robot_plan_period if robot else self.params.replan_period
+        agent.next_plan = self.t + period
+
+    # ---- the loop ------------------------------------------------------------------
+    def step(self) -> None:
+        """Advances the mission by one step."""
+        dt = self.config.dt
+        for r in self.robots:
+            self._sense(r)
+        for r in self.robots:
+            self._exchange(r, self.operator)
+        for i, a in enumerate(self.robots):
+            for b in self.robots[i + 1:]:
+                self._exchange(a, b)
+        for r in self.robots:
+            if self.t >= r.next_plan or not r.view.plan.waypoints:
+                self._plan(r, robot=True)
+        if self.t >= self.operator.next_plan:
+            self._plan(self.operator, robot=False)
+        for agent in [*self.robots, self.operator]:
+            self._move(agent, dt)
+            agent.trajectory.append((self.t + dt, *agent.view.position))
+        self.safety.check(self.operator.view.position, self.operator.view.knowledge.grid, dt)
+        self.t += dt
+        if math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
+            self.reach_time = self.t
+            self.status = "reached"
+        elif self.t >= self.config.time_limit:
+            self.status = "timeout"
+        for listener in self.listeners:
+            listener(self)
+
+    def goal_safely_reachable(self) -> bool:
+        """Whether any path from the operator's start to the goal avoids every true risk region."""
+        field = core.distance_field(self.truth, self.operator.view.position, blocked=self.safety.risk_mask)
+        gx, gy = self.truth.cell_of(self.params.goal)
+        return bool(np.isfinite(field[gy, gx]))
+
+    def run(self, progress: Optional[Callable[[float], None]] = None) -> str:
+        """Runs to the end; returns the status ("reached", "unreachable" or "timeout")."""
+        for agent in [self.operator, *self.robots]:
+            agent.trajectory.append((0.0, *agent.view.position))
+        if not self.goal_safely_reachable():
+            self.status = "unreachable"
+            return self.status
+        while self.status is None:
+            self.step()
+            if progress is not None:
+                progress(self.t)
+        return self.status

@@ -1,0 +1,53 @@
+"""Mission measurements: the fields of ``summary.json``."""
+
+from __future__ import annotations
+
+import math
+from typing import Dict
+
+import numpy as np
+
+from bodyguards.sim.engine import Simulation
+
+
+def _percentiles(samples) -> Dict[str, float]:
+    if not samples:
+        return {"p50": 0.0, "p95": 0.0, "calls": 0}
+    a = np.asarray(samples)
+    return {"p50": float(np.percentile(a, 50)), "p95": float(np.percentile(a, 95)), "calls": int(a.size)}
+
+
+def summary(sim: Simulation, wall_time_s: float) -> dict:
+    """Everything ``summary.json`` reports about a finished (or interrupted) mission."""
+    truth = sim.truth
+    cell_area = truth.resolution**2
+    known_any = np.zeros(truth.shape, bool)
+    for r in sim.robots:
+        known_any |= r.view.knowledge.grid.data >= 0
+    known_any |= sim.operator.view.knowledge.grid.data >= 0
+    free_truth = int(np.count_nonzero(truth.known_free()))
+    explored_free = int(np.count_nonzero(known_any & truth.known_free()))
+    report = sim.safety.report
+    clearance = report.min_clearance_m
+    return {
+        "status": sim.status or "interrupted",
+        "method": sim.strategy.name,
+        "robots": len(sim.robots),
+        "find_time_s": sim.find_time,
+        "reach_time_s": sim.reach_time,
+        "operator_distance_m": sim.operator.distance,
+        "robot_distance_m": [r.distance for r in sim.robots],
+        "return_events": sum(1 for e in sim.events if e.kind == "return"),
+        "meeting_events": sum(1 for e in sim.events if e.kind == "meeting"),
+        "explored_area_m2": float(np.count_nonzero(known_any)) * cell_area,
+        "explored_fraction": explored_free / free_truth if free_truth else 0.0,
+        "operator_received_area_m2": sim.operator.view.knowledge.known_area(),
+        "min_adversary_clearance_m": clearance if math.isfinite(clearance) else None,
+        "safety_violations": report.violations,
+        "risk_entries": report.risk_entries,
+        "risk_time_s": report.risk_time_s,
+        "outside_known_entries": report.unknown_entries,
+        "planning_ms": {kind: _percentiles(v) for kind, v in sim.timings.items()},
+        "sim_time_s": sim.t,
+        "wall_time_s": wall_time_s,
+    }

@@ -1,0 +1,92 @@
+"""The strategy interface: what a strategy sees of one agent, and the plan it returns.
+
+Strategies never see ground truth. They are called on each agent's own planning period with
+the time as an argument, and never sleep or read clocks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Protocol, Tuple
+
+from bodyguards import core
+from bodyguards.sim.knowledge import Knowledge
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Where an agent goes next.
+
+    Attributes:
+        waypoints: polyline to follow from the current position [m]; empty = stay.
+        mode: what the agent is doing ("explore", "return", "wait", "move", "idle").
+        target: the plan's goal point [m] (the operator's temporary goal), if any.
+    """
+
+    waypoints: Tuple[core.Point, ...] = ()
+    mode: str = "idle"
+    target: Optional[core.Point] = None
+
+
+@dataclass(frozen=True)
+class OperatorNews:
+    """What a robot last heard from the operator: its plan, when, and where it was."""
+
+    time: float
+    position: core.Point
+    plan: Plan
+
+
+@dataclass(frozen=True)
+class MissionParams:
+    """The mission's speeds and ranges, known to every agent."""
+
+    goal: core.Point
+    robot_speed: float
+    turn_rate: float
+    operator_speed: float
+    sensor_range: float
+    detection_range: float
+    comm_range: float
+    replan_period: float
+
+
+@dataclass
+class AgentView:
+    """One agent's own view: its knowledge, pose and, for robots, news of the operator.
+
+    Attributes:
+        name: "operator" or "robot_<i>".
+        index: robot index, -1 for the operator.
+        position: [m].
+        knowledge: the agent's own map and adversaries (read only for strategies).
+        params: mission parameters.
+        plan: the plan it is following.
+        operator_news: a robot's latest news of the operator (None before any).
+        last_operator_contact: time of the robot's last exchange with the operator [s].
+        memory: free storage for the strategy, kept between calls.
+    """
+
+    name: str
+    index: int
+    position: core.Point
+    knowledge: Knowledge
+    params: MissionParams
+    plan: Plan = Plan()
+    operator_news: Optional[OperatorNews] = None
+    last_operator_contact: float = 0.0
+    memory: dict = field(default_factory=dict)
+
+
+class Strategy(Protocol):
+    """A method: plans for robots and for the operator from their own knowledge."""
+
+    name: str
+
+    def plan_robot(self, t: float, robot: AgentView) -> Plan:
+        """The robot's next plan at time ``t`` [s]."""
+        ...
+
+    def plan_operator(self, t: float, operator: AgentView) -> Plan:
+        """The operator's next plan at time ``t`` [s]."""
+        ...

@@ -1,0 +1,133 @@
+"""Simulator rules: communication (eq:com), sensing, detection, merging, the safety monitor."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bodyguards import core
+from bodyguards.sim import comm
+from bodyguards.sim.engine import SimConfig, Simulation
+from bodyguards.sim.knowledge import Knowledge
+from bodyguards.sim.reference import ReferenceStrategy
+from bodyguards.sim.safety import SafetyMonitor
+from bodyguards.sim.strategy_api import MissionParams
+from conftest import ascii_grid
+
+ROOMS = ascii_grid([
+    "###########",
+    "#....#....#",
+    "#....#....#",
+    "#.........#",
+    "###########",
+])
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "comm_range", "expected"),
+    [
+        ((1.5, 1.5), (3.5, 1.5), 5.0, True),     # same room, in range
+        ((1.5, 1.5), (8.5, 1.5), 10.0, False),   # wall between them
+        ((1.5, 1.5), (8.5, 1.5), math.inf, True),  # full communication ignores walls
+        ((1.5, 3.5), (9.5, 3.5), 5.0, False),    # line of sight but out of range
+        ((1.5, 3.5), (9.5, 3.5), 8.0, True),
+    ],
+)
+def test_communication_needs_range_and_line_of_sight(a, b, comm_range, expected):
+    assert comm.in_contact(ROOMS, a, b, comm_range) is expected
+
+
+def test_merge_known_beats_unknown_and_newer_wins():
+    a = Knowledge.unknown_like(ROOMS)
+    b = Knowledge.unknown_like(ROOMS)
+    seen = np.zeros(ROOMS.shape, bool)
+    seen[1, 1:4] = True
+    a.observe(ROOMS, seen, t=1.0)
+    b.grid.data[1, 3] = core.OCCUPIED  # b saw (3, 1) occupied, but later
+    b.stamp[1, 3] = 5.0
+    b.grid.data[2, 2] = core.FREE
+    b.stamp[2, 2] = 0.5
+    b.adversaries[7] = core.Adversary((2.5, 2.5), 1.0)
+    a.merge_from(b)
+    assert a.grid.data[1, 1] == core.FREE           # a's own, b knows nothing there
+    assert a.grid.data[1, 3] == core.OCCUPIED       # b's newer observation wins
+    assert a.grid.data[2, 2] == core.FREE           # unknown to a, known to b
+    assert a.grid.data[3, 5] == core.UNKNOWN
+    assert 7 in a.adversaries
+    older = Knowledge.unknown_like(ROOMS)
+    older.grid.data[1, 1] = core.OCCUPIED
+    older.stamp[1, 1] = 0.1
+    a.merge_from(older)
+    assert a.grid.data[1, 1] == core.FREE           # older observation loses
+
+
+def _params(goal, comm_range=5.0, detection_range=3.0):
+    return MissionParams(goal=goal, robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
+                         detection_range=detection_range, comm_range=comm_range, replan_period=2.0)
+
+
+def test_robot_senses_only_its_room_and_detects_adversaries_in_sight():
+    adversaries = [core.Adversary((3.5, 2.5), 1.0), core.Adversary((8.5, 1.5), 1.0)]
+    sim = Simulation(ROOMS, (1.5, 1.5), [(1.5, 1.5)], adversaries, _params((9.5, 1.5)), ReferenceStrategy())
+    sim._sense(sim.robots[0])
+    grid = sim.robots[0].view.knowledge.grid
+    assert grid.data[1, 3] == core.FREE and grid.data[1, 5] == core.OCCUPIED
+    assert grid.data[1, 8] == core.UNKNOWN          # behind the wall
+    assert set(sim.robots[0].view.knowledge.adversaries) == {0}
+
+
+def test_safety_monitor_counts_entries_into_risk_and_unknown():
+    adversary = core.Adversary((8.5, 3.5), 2.0)
+    monitor = SafetyMonitor(ROOMS, [adversary])
+    known = ROOMS.with_data(ROOMS.data.copy())
+    for x in (1.5, 5.5, 6.5, 7.5, 5.5, 6.6):
+        monitor.check((x, 3.5), known, dt=0.5)
+    assert monitor.report.risk_entries == 2
+    assert monitor.report.risk_time_s == pytest.approx(1.5)
+    assert monitor.report.min_clearance_m == pytest.approx(1.0)
+    unknown = ROOMS.with_data(np.full(ROOMS.shape, core.UNKNOWN, np.int8))
+    monitor.check((1.5, 1.5), unknown, dt=0.5)
+    assert monitor.report.unknown_entries == 1
+    assert monitor.report.violations == 3
+
+
+CORRIDOR = ascii_grid([
+    "####################",
+    "#..................#",
+    "#..................#",
+    "#........#.........#",
+    "####################",
+], resolution=0.5)
+
+
+def _run(seed_offset=0.0, robots=1, time_limit=600.0):
+    start = (1.0, 1.0)
+    starts = [(1.0 + seed_offset, 1.0)] * robots
+    sim = Simulation(CORRIDOR, start, starts, [], _params((9.25, 1.25)), ReferenceStrategy(return_period=20.0),
+                     SimConfig(time_limit=time_limit))
+    return sim, sim.run()
+
+
+def test_reference_strategy_escorts_the_operator_to_the_goal_safely():
+    sim, status = _run()
+    assert status == "reached"
+    assert sim.safety.report.violations == 0
+    assert sim.find_time is not None and sim.find_time <= sim.reach_time
+    assert sim.reach_time == pytest.approx(sim.t)
+    assert sum(1 for e in sim.events if e.kind == "return") >= 1
+
+
+def test_simulation_is_deterministic():
+    a, _ = _run(robots=2)
+    b, _ = _run(robots=2)
+    assert a.t == b.t
+    assert a.operator.trajectory == b.operator.trajectory
+    assert a.events == b.events
+
+
+def test_unreachable_goal_ends_at_once():
+    walled = ascii_grid(["#######", "#..#..#", "#######"])
+    sim = Simulation(walled, (1.5, 1.5), [(1.5, 1.5)], [], _params((4.5, 1.5)), ReferenceStrategy())
+    assert sim.run() == "unreachable"
