@@ -17,7 +17,7 @@ find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
 
-add_message_files(FILES Adversary.msg AdversaryArray.msg)
+add_message_files(FILES Adversary.msg AdversaryArray.msg CommEvent.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(

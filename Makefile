@@ -48,10 +48,11 @@ print-setup:
 	@echo $(DEVEL)/setup.bash
 
 demo: build
-	$(VENV)/bin/bodyguards bench core --repeats 30
+	$(VENV)/bin/bodyguards run worlds/office.yaml --bag --plot --out results
 
 bench: build
 	$(VENV)/bin/bodyguards bench core
+	$(VENV)/bin/bodyguards bench sim
 
 lint: build
 	@$(VENV)/bin/ruff check src test scripts setup.py
@@ -62,5 +63,5 @@ test: build lint
 	@$(ROS_ENV) tools/run_tests.sh $(DEVEL) $(VENV)
 
 clean:
-	rm -rf $(BUILD_DIR) .pytest_cache .ruff_cache .hypothesis
+	rm -rf $(BUILD_DIR) results .pytest_cache .ruff_cache .hypothesis
 	find src test -name __pycache__ -type d -prune -exec rm -rf {} +

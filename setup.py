@@ -5,7 +5,15 @@ from setuptools import setup
 
 setup(
     **generate_distutils_setup(
-        packages=["bodyguards", "bodyguards.bench", "bodyguards.sim", "bodyguards.strategy"],
+        packages=[
+            "bodyguards",
+            "bodyguards.bench",
+            "bodyguards.record",
+            "bodyguards.sim",
+            "bodyguards.strategy",
+            "bodyguards.viz",
+            "bodyguards.world",
+        ],
         package_dir={"": "src"},
     )
 )

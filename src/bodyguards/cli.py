@@ -57,6 +57,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default="results", help="output folder (summary.json)")
     run.add_argument("--comm-range", type=float, default=None, help="[m], inf for full communication")
     run.add_argument("--operator-speed", type=float, default=None, help="[m/s]")
+    run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
+    run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
+    run.add_argument("--gif", action="store_true", help="write mission.gif")
 
     check = commands.add_parser("check", help="load and validate a mission; print what it holds")
     check.add_argument("mission", help="mission YAML file")

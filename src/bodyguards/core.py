@@ -225,7 +225,8 @@ def frontiers(grid: GridMap, min_cluster_size: int = 1, ignore_border: bool = Fa
     out = []
     width = grid.width
     for idx, cx, cy, rx, ry in _core.find_frontiers(grid._grid, int(min_cluster_size), bool(ignore_border)):
-        cells = np.stack((idx % width, idx // width), axis=1)
+        cells = np.empty((idx.shape[0], 2), dtype=np.int32)
+        np.divmod(idx, width, out=(cells[:, 1], cells[:, 0]))
         centroid = (
             grid.origin[0] + (cx + 0.5) * grid.resolution,
             grid.origin[1] + (cy + 0.5) * grid.resolution,

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import signal
 import sys
 import time
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Callable, Dict
 
@@ -69,19 +71,48 @@ def run_main(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     update, bar = _progress(sim.config.time_limit)
+    written = [out / "summary.json"]
     t0 = time.perf_counter()
+    previous = signal.signal(signal.SIGTERM, _terminate)  # like Ctrl-C: close the records cleanly
     try:
-        sim.run(progress=update)
+        with ExitStack() as records:
+            if args.bag:
+                from bodyguards.record.bag import MissionBag
+
+                records.enter_context(MissionBag(out / "mission.bag", sim))
+                written.append(out / "mission.bag")
+            sim.run(progress=update)
     except KeyboardInterrupt:
         print("interrupted: writing what was measured so far", file=sys.stderr)
     finally:
+        signal.signal(signal.SIGTERM, previous)
         if bar is not None:
             bar.close()
         result = summary(sim, time.perf_counter() - t0)
         (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
+    written += _figures(sim, out, args.plot, args.gif)
     print(format_summary(result))
-    print(f"wrote {out / 'summary.json'}")
+    for path in written:
+        print(f"wrote {path}")
     return 0 if result["status"] in ("reached", "unreachable", "timeout") else 1
+
+
+def _terminate(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+def _figures(sim, out: Path, plot: bool, gif: bool) -> list:
+    if not (plot or gif):
+        return []
+    from bodyguards.viz import figures
+
+    paths = []
+    if plot:
+        paths.append(figures.mission_figure(sim, out / "mission.png"))
+        paths.append(figures.timeline_figure(sim, out / "timeline.png"))
+    if gif:
+        paths.append(figures.mission_gif(sim, out / "mission.gif"))
+    return paths
 
 
 def format_summary(result: dict) -> str:

@@ -30,6 +30,7 @@ class Agent:
     trajectory: List[Tuple[float, float, float]] = field(default_factory=list)
     distance: float = 0.0
     modes: List[Tuple[float, str]] = field(default_factory=list)
+    sensed_at: Optional[core.Point] = None
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,7 @@ class SimConfig:
     robot_plan_period: float = 2.0  # [s]
     exchange_period: float = 2.0    # [s] between repeated exchanges of agents still in contact
     time_limit: float = 3600.0      # [s]
+    history_period: float = 5.0     # [s] between samples of the explored-area timeline
 
 
 class Simulation:
@@ -90,10 +92,18 @@ class Simulation:
             for i, p in enumerate(robot_starts)
         ]
         self.listeners: List[Callable[[Simulation], None]] = []
+        # (t, explored area by robots [m2], area known to the operator [m2])
+        self.history: List[Tuple[float, float, float]] = []
+        # (t, the operator's estimated remaining distance to the goal [m])
+        self.estimates: List[Tuple[float, float]] = []
+        self._next_history = 0.0
 
     # ---- sensing and communication -------------------------------------------------
     def _sense(self, robot: Agent) -> None:
         view = robot.view
+        if robot.sensed_at == view.position:
+            return  # a 360-degree sensor at the same spot on a static world sees nothing new
+        robot.sensed_at = view.position
         seen = core.reveal(self.truth, view.position, self.params.sensor_range)
         view.knowledge.observe(self.truth, seen, self.t)
         for k, a in enumerate(self.adversaries):
@@ -101,7 +111,7 @@ class Simulation:
                 continue
             # Detection needs range and line of sight, like the radio condition.
             if comm.in_contact(self.truth, view.position, a.position, self.params.detection_range):
-                view.knowledge.adversaries[k] = a
+                view.knowledge.learn_adversary(k, a)
         if self.find_time is None:
             gx, gy = self.truth.cell_of(self.params.goal)
             if view.knowledge.grid.data[gy, gx] >= 0:
@@ -176,6 +186,8 @@ class Simulation:
         plan = (self.strategy.plan_robot if robot else self.strategy.plan_operator)(self.t, agent.view)
         self.timings["robot_cycle" if robot else "operator_cycle"].append((time.perf_counter() - t0) * 1e3)
         agent.view.plan = plan
+        if not robot and plan.estimate is not None:
+            self.estimates.append((self.t, plan.estimate))
         if not agent.modes or agent.modes[-1][1] != plan.mode:
             agent.modes.append((self.t, plan.mode))
         period = self.config.robot_plan_period if robot else self.params.replan_period
@@ -201,6 +213,8 @@ class Simulation:
             self._move(agent, dt)
             agent.trajectory.append((self.t + dt, *agent.view.position))
         self.safety.check(self.operator.view.position, self.operator.view.knowledge.grid, dt)
+        if self.t >= self._next_history:
+            self._record_history()
         self.t += dt
         if math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
             self.reach_time = self.t
@@ -209,6 +223,19 @@ class Simulation:
             self.status = "timeout"
         for listener in self.listeners:
             listener(self)
+
+    def explored_mask(self) -> np.ndarray:
+        """Cells known to any robot."""
+        known = np.zeros(self.truth.shape, bool)
+        for r in self.robots:
+            known |= r.view.knowledge.grid.data >= 0
+        return known
+
+    def _record_history(self) -> None:
+        cell = self.truth.resolution**2
+        explored = float(np.count_nonzero(self.explored_mask())) * cell
+        self.history.append((self.t, explored, self.operator.view.knowledge.known_area()))
+        self._next_history = self.t + self.config.history_period
 
     def goal_safely_reachable(self) -> bool:
         """Whether any path from the operator's start to the goal avoids every true risk region."""
@@ -227,4 +254,5 @@ class Simulation:
             self.step()
             if progress is not None:
                 progress(self.t)
+        self._record_history()
         return self.status

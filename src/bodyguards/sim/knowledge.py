@@ -18,11 +18,13 @@ class Knowledge:
         grid: the local map; cells change only by own sensing or by communication.
         stamp: time of the newest observation of each cell [s], ``-inf`` if never seen.
         adversaries: known adversaries by id.
+        version: grows whenever the map or the adversaries change (for strategies' caches).
     """
 
     grid: core.GridMap
     stamp: np.ndarray
     adversaries: Dict[int, core.Adversary] = field(default_factory=dict)
+    version: int = 0
 
     @classmethod
     def unknown_like(cls, truth: core.GridMap) -> Knowledge:
@@ -32,10 +34,20 @@ class Knowledge:
 
     def observe(self, truth: core.GridMap, seen: np.ndarray, t: float) -> int:
         """Copies the ground truth into the cells of mask ``seen``; returns newly known cells."""
-        new = int(np.count_nonzero(seen & (self.grid.data < 0)))
-        self.grid.data[seen] = truth.data[seen]
-        self.stamp[seen] = t
+        data = self.grid.data
+        new = int(np.count_nonzero(seen & (data < 0)))
+        differs = seen & (data != truth.data)
+        np.copyto(self.stamp, t, where=seen)
+        if differs.any():
+            np.copyto(data, truth.data, where=differs)
+            self.version += 1
         return new
+
+    def learn_adversary(self, key: int, adversary: core.Adversary) -> None:
+        """Records a detected adversary."""
+        if self.adversaries.get(key) != adversary:
+            self.adversaries[key] = adversary
+            self.version += 1
 
     def merge_from(self, other: Knowledge) -> int:
         """Takes what ``other`` knows: known beats unknown, the newer observation wins a conflict.
@@ -47,7 +59,12 @@ class Knowledge:
         changed = int(np.count_nonzero(take & (self.grid.data != other.grid.data)))
         self.grid.data[take] = other.grid.data[take]
         self.stamp[take] = other.stamp[take]
-        self.adversaries.update(other.adversaries)
+        for key, adversary in other.adversaries.items():
+            if key not in self.adversaries:
+                changed += 1
+            self.learn_adversary(key, adversary)
+        if changed:
+            self.version += 1
         return changed
 
     def known_area(self) -> float:

@@ -21,10 +21,7 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
     """Everything ``summary.json`` reports about a finished (or interrupted) mission."""
     truth = sim.truth
     cell_area = truth.resolution**2
-    known_any = np.zeros(truth.shape, bool)
-    for r in sim.robots:
-        known_any |= r.view.knowledge.grid.data >= 0
-    known_any |= sim.operator.view.knowledge.grid.data >= 0
+    known_any = sim.explored_mask() | (sim.operator.view.knowledge.grid.data >= 0)
     free_truth = int(np.count_nonzero(truth.known_free()))
     explored_free = int(np.count_nonzero(known_any & truth.known_free()))
     report = sim.safety.report

@@ -9,21 +9,30 @@ the safe-map frontier with the smallest estimated-via-distance to the goal.
 from __future__ import annotations
 
 import math
-from typing import Optional, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.strategy.holes import fill_unknown_holes
 
 
 def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
     return tuple((float(x), float(y)) for x, y in path.points[1:])
 
 
-def _nearest_frontier(grid: core.GridMap, position: core.Point, min_size: int, rank: int) -> Optional[core.Path]:
-    """A* to the ``rank``-th nearest reachable frontier (clamped): robots spread by index."""
+def _nearest_frontier(grid: core.GridMap, position: core.Point, min_size: int, rank: int,
+                      given_up: List[core.Point]) -> Optional[core.Path]:
+    """A* to the ``rank``-th nearest reachable frontier (clamped): robots spread by index.
+
+    Frontiers whose representative lies within 1 m of a point in ``given_up`` are skipped.
+    """
     fronts = core.frontiers(grid, min_cluster_size=min_size)
+    if fronts and given_up:
+        reps = np.array([f.representative for f in fronts])
+        near = np.linalg.norm(reps[:, None, :] - np.asarray(given_up)[None, :, :], axis=2).min(axis=1) <= 1.0
+        fronts = [f for f, skip in zip(fronts, near) if not skip]
     if not fronts:
         return None
     field = core.distance_field(grid, position)
@@ -36,38 +45,72 @@ def _nearest_frontier(grid: core.GridMap, position: core.Point, min_size: int, r
     return core.astar(grid, position, fronts[k].representative)
 
 
+def _still_frontier(grid: core.GridMap, point: Optional[core.Point]) -> bool:
+    """True when ``point``'s cell is known free and touches an unknown cell."""
+    if point is None or not grid.contains(point):
+        return False
+    x, y = grid.cell_of(point)
+    if not 0 <= grid.data[y, x] < grid.occupied_threshold:
+        return False
+    window = grid.data[max(0, y - 1): y + 2, max(0, x - 1): x + 2]
+    return bool((window < 0).any())
+
+
 class ReferenceStrategy:
     """Greedy nearest-frontier robots with periodic returns; a known-safe operator."""
 
     name = "reference"
 
-    def __init__(self, return_period: float = 60.0, min_frontier: int = 3, risk_range: float = 3.0):
+    def __init__(self, return_period: float = 60.0, min_frontier: int = 3, risk_range: float = 3.0,
+                 hole_area: float = 0.5):
         self.return_period = return_period
         self.min_frontier = min_frontier
         self.risk_range = risk_range
+        self.hole_area = hole_area  # [m^2] enclosed unknown pockets up to this size count as obstacles
 
     def plan_robot(self, t: float, robot: AgentView) -> Plan:
         """Explore, or head back to the operator once ``return_period`` has passed."""
         grid = robot.knowledge.grid
         news = robot.operator_news
-        # A contact with the operator resets the clock, so the robot then explores again.
-        if (news is not None and t - robot.last_operator_contact >= self.return_period
-                and robot.memory.get("stale_news") != news.time):
+        memory = robot.memory
+        if memory.get("contact") != robot.last_operator_contact:  # a new exchange with the operator
+            memory["contact"] = robot.last_operator_contact
+            memory["shared_version"] = robot.knowledge.version
+        given_up: List[core.Point] = memory.setdefault("given_up", [])
+        plan = robot.plan
+        if plan.mode == "explore" and plan.target is not None and math.dist(plan.target, robot.position) < 0.5:
+            given_up.append(plan.target)  # reached, yet still a frontier: its unknown cells stay unseen
+        elif (plan.mode == "explore" and plan.waypoints and _still_frontier(grid, plan.target)
+              and t - robot.last_operator_contact < self.return_period):
+            return plan  # keep going: the target is still worth reaching
+        # Return when due (a contact resets the clock), or when out of frontiers with news to share.
+        grid = fill_unknown_holes(grid, self.hole_area)
+        path = _nearest_frontier(grid, robot.position, self.min_frontier, robot.index, given_up)
+        due = t - robot.last_operator_contact >= self.return_period
+        unshared = robot.knowledge.version != memory.get("shared_version")
+        if news is not None and (due or (path is None and unshared)) and memory.get("stale_news") != news.time:
             target = news.plan.target or news.position
             if math.dist(target, robot.position) < 1.0:
-                robot.memory["stale_news"] = news.time  # nobody here: the operator moved on
+                memory["stale_news"] = news.time  # nobody here: the operator moved on
             elif grid.contains(target):
-                path = core.astar(grid, robot.position, target)
-                if path.found:
-                    return Plan(_path_points(path), "return", target)
-        path = _nearest_frontier(grid, robot.position, self.min_frontier, robot.index)
+                back = core.astar(grid, robot.position, target)
+                if back.found:
+                    return Plan(_path_points(back), "return", target)
         if path is None:
             return Plan((), "idle")
         return Plan(_path_points(path), "explore", tuple(path.points[-1]))
 
     def plan_operator(self, t: float, operator: AgentView) -> Plan:
-        """The shortest known-safe path to the goal, or to the best safe frontier."""
-        grid = operator.knowledge.grid
+        """The shortest known-safe path to the goal, or to the best safe frontier.
+
+        With no new information since the last plan, the rest of that plan is kept: the same
+        knowledge gives the same plan.
+        """
+        version = operator.knowledge.version
+        if operator.memory.get("version") == version and operator.plan.waypoints:
+            return operator.plan
+        operator.memory["version"] = version
+        grid = fill_unknown_holes(operator.knowledge.grid, self.hole_area)
         goal = operator.params.goal
         safe = core.safe_map(grid, operator.knowledge.adversary_list(), risk_range=self.risk_range,
                              min_cluster_size=self.min_frontier)
@@ -75,7 +118,7 @@ class ReferenceStrategy:
         if safe.grid.known_free()[gy, gx]:
             path = core.astar(safe.grid, operator.position, goal)
             if path.found:
-                return Plan(_path_points(path), "move", goal)
+                return Plan(_path_points(path), "move", goal, path.length)
         fronts = core.frontiers(safe.grid, min_cluster_size=self.min_frontier)
         if not fronts:
             return Plan((), "wait", operator.position)
@@ -87,4 +130,4 @@ class ReferenceStrategy:
         if not math.isfinite(chi[k]):
             return Plan((), "wait", operator.position)
         path = core.astar(safe.grid, operator.position, fronts[k].representative)
-        return Plan(_path_points(path), "move", fronts[k].representative)
+        return Plan(_path_points(path), "move", fronts[k].representative, float(chi[k]))

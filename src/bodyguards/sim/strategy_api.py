@@ -21,11 +21,13 @@ class Plan:
         waypoints: polyline to follow from the current position [m]; empty = stay.
         mode: what the agent is doing ("explore", "return", "wait", "move", "idle").
         target: the plan's goal point [m] (the operator's temporary goal), if any.
+        estimate: the operator's estimated remaining distance to the goal [m], if known.
     """
 
     waypoints: Tuple[core.Point, ...] = ()
     mode: str = "idle"
     target: Optional[core.Point] = None
+    estimate: Optional[float] = None
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,1 @@
+"""Mission records: ROS 1 bags."""
