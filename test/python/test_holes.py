@@ -1,4 +1,4 @@
-"""Small enclosed unknown pockets become obstacles; large or open unknown stays."""
+"""Small unknown pockets become obstacles; large unknown regions stay unknown."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def test_small_enclosed_pockets_are_filled_and_others_kept():
     filled = fill_unknown_holes(grid, max_area_m2=1.0)
     assert filled.data[1, 1] == core.OCCUPIED       # 1-cell pocket
     assert filled.data[2, 6] == core.UNKNOWN        # 4-cell pocket is larger than 1 m^2
-    assert filled.data[4, 9] == core.UNKNOWN        # touches the border
+    assert filled.data[4, 9] == core.OCCUPIED       # on the border, still a small pocket
     assert grid.data[1, 1] == core.UNKNOWN          # the input is not modified
     bigger = fill_unknown_holes(grid, max_area_m2=4.0)
     assert bigger.data[2, 6] == core.OCCUPIED

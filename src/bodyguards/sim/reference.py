@@ -62,7 +62,7 @@ class ReferenceStrategy:
     name = "reference"
 
     def __init__(self, return_period: float = 60.0, min_frontier: int = 3, risk_range: float = 3.0,
-                 hole_area: float = 0.5):
+                 hole_area: float = 0.3):
         self.return_period = return_period
         self.min_frontier = min_frontier
         self.risk_range = risk_range

@@ -14,11 +14,11 @@ import numpy as np
 from bodyguards import core
 
 
-def fill_unknown_holes(grid: core.GridMap, max_area_m2: float = 0.5) -> core.GridMap:
+def fill_unknown_holes(grid: core.GridMap, max_area_m2: float = 0.3) -> core.GridMap:
     """A copy of ``grid`` with enclosed unknown pockets of at most ``max_area_m2`` marked occupied.
 
-    A pocket is an 8-connected component of unknown cells; pockets touching the grid border
-    are never filled (the unknown beyond may be large).
+    A pocket is an 8-connected component of unknown cells. The grid is the whole workspace,
+    so a pocket on its border is no different: nothing lies beyond it.
 
     Args:
         grid: the map.
@@ -29,9 +29,7 @@ def fill_unknown_holes(grid: core.GridMap, max_area_m2: float = 0.5) -> core.Gri
     unknown = grid.unknown().astype(np.uint8)
     _, labels, stats, _ = cv2.connectedComponentsWithStats(unknown, connectivity=8)
     max_cells = max_area_m2 / grid.resolution**2
-    left, top, width, height, area = (stats[:, k] for k in range(5))
-    touches = (left == 0) | (top == 0) | (left + width == grid.width) | (top + height == grid.height)
-    small = (area <= max_cells) & ~touches
+    small = stats[:, cv2.CC_STAT_AREA] <= max_cells
     small[0] = False  # label 0 is the known background
     if not small[1:].any():
         return grid

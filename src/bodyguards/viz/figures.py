@@ -25,22 +25,23 @@ def _extent(grid: core.GridMap) -> List[float]:
     return [x0, x0 + grid.width * grid.resolution, y0, y0 + grid.height * grid.resolution]
 
 
-def _map_image(truth: core.GridMap, known: core.GridMap) -> np.ndarray:
-    """RGB: ground truth faint, the operator's map solid (free white, occupied black)."""
+def _map_image(truth: core.GridMap, known: core.GridMap, risk: np.ndarray) -> np.ndarray:
+    """RGB: ground truth faint, the operator's map solid, true risk regions (LOS discs) red."""
     img = np.ones((*truth.shape, 3))
     img[truth.occupied()] = 0.82
     img[~truth.occupied()] = 0.96
     img[known.known_free()] = 1.0
     img[known.occupied()] = 0.1
+    img[risk] = img[risk] * 0.6 + np.array([1.0, 0.25, 0.25]) * 0.4
     return img
 
 
 def _draw_scene(ax, sim: Simulation, upto: float = np.inf) -> None:
     truth = sim.truth
-    ax.imshow(_map_image(truth, sim.operator.view.knowledge.grid), origin="lower", extent=_extent(truth),
-              interpolation="nearest")
+    ax.imshow(_map_image(truth, sim.operator.view.knowledge.grid, sim.safety.risk_mask), origin="lower",
+              extent=_extent(truth), interpolation="nearest")
     for a in sim.adversaries:
-        ax.add_patch(Circle(a.position, a.risk_range, color="red", alpha=0.18, lw=0))
+        ax.add_patch(Circle(a.position, a.risk_range, fill=False, color="red", alpha=0.5, lw=0.6, ls="--"))
         ax.plot(*a.position, marker="x", color="red", ms=7, mew=2)
     for i, r in enumerate(sim.robots):
         traj = np.array([p for p in r.trajectory if p[0] <= upto])
