@@ -37,6 +37,7 @@ add_library(bodyguards_core STATIC
   src/core/visibility.cpp
   src/core/risk.cpp
   src/core/simplify.cpp
+  src/core/holes.cpp
 )
 # Linked into the Python extension, so it must be position independent.
 set_target_properties(bodyguards_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -71,6 +72,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/visibility_test.cpp
     test/core/risk_test.cpp
     test/core/simplify_test.cpp
+    test/core/holes_test.cpp
   )
   target_link_libraries(core_test bodyguards_core ${GTEST_MAIN_LIBRARIES})
 endif()

@@ -16,6 +16,7 @@
 #include "bodyguards/core/distance.hpp"
 #include "bodyguards/core/frontiers.hpp"
 #include "bodyguards/core/grid.hpp"
+#include "bodyguards/core/holes.hpp"
 #include "bodyguards/core/risk.hpp"
 #include "bodyguards/core/simplify.hpp"
 #include "bodyguards/core/visibility.hpp"
@@ -366,6 +367,19 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("grid"), py::arg("cells"), py::arg("traversal") = Traversal::KnownFree,
      py::arg("shortcut_attempts") = 32, py::arg("seed") = 1, py::arg("blocked") = py::none(),
      "(points (M, 2) [m], length [m]).");
+
+  m.def("fill_unknown_holes", [](const PyGrid& g, double max_area) {
+    HoleConfig cfg;
+    cfg.max_area = max_area;
+    std::vector<std::int8_t> out;
+    std::size_t filled = 0;
+    {
+      py::gil_scoped_release release;
+      out = fillUnknownHoles(g.view, cfg, &filled);
+    }
+    return py::make_tuple(
+        adopt(std::move(out), {g.view.height(), g.view.width()}, py::dtype::of<std::int8_t>()), filled);
+  }, py::arg("grid"), py::arg("max_area") = 0.3, "(grid with holes occupied, filled cells).");
 
   m.def("segment_passable", [](const PyGrid& g, double ax, double ay, double bx, double by,
                                Traversal t, const py::object& blocked) {

@@ -46,7 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--mission", default=None, help="mission YAML (default worlds/office.yaml)")
     sim.add_argument("--robots", type=_positive_int, default=3)
     sim.add_argument("--seed", type=int, default=0)
-    sim.add_argument("--sim-time", type=float, default=600.0, help="simulated time limit [s]")
+    sim.add_argument("--sim-time", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
     sim.add_argument("--json", action="store_true")
 
     run = commands.add_parser("run", help="run one mission in the embedded simulator")

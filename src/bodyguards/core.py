@@ -134,10 +134,11 @@ class GridMap:
             raise ValueError(f"{name}: expected an (x, y) pair in metres, got {point!r}") from None
         if not (math.isfinite(px) and math.isfinite(py)):
             raise ValueError(f"{name}: point ({px}, {py}) is not finite")
-        return (
-            math.floor((px - self.origin[0]) / self.resolution),
-            math.floor((py - self.origin[1]) / self.resolution),
-        )
+        fx = (px - self.origin[0]) / self.resolution
+        fy = (py - self.origin[1]) / self.resolution
+        if not (abs(fx) < 2**31 and abs(fy) < 2**31):
+            raise ValueError(f"{name}: point ({px}, {py}) is far outside the map")
+        return math.floor(fx), math.floor(fy)
 
 
 @dataclass(frozen=True)

@@ -33,5 +33,5 @@ def test_small_enclosed_pockets_are_filled_and_others_kept():
 def test_nothing_to_fill_returns_the_grid_and_bad_area_is_named():
     grid = ascii_grid(["....", "...."])
     assert fill_unknown_holes(grid) is grid
-    with pytest.raises(ValueError, match="max_area_m2"):
+    with pytest.raises(ValueError, match="max_area"):
         fill_unknown_holes(grid, -1.0)

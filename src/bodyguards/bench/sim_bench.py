@@ -14,12 +14,13 @@ DEFAULT_MISSION = Path(__file__).resolve().parents[3] / "worlds" / "office.yaml"
 
 
 def main(args) -> int:
-    """Runs the mission with the reference strategy and prints the real-time ratio."""
+    """Runs the mission (to its end, or ``--sim-time``) with the reference strategy; prints the ratio."""
     from bodyguards.world.mission import load_mission
 
     mission = load_mission(args.mission or DEFAULT_MISSION)
+    limit = args.sim_time if args.sim_time is not None else mission.time_limit
     sim = build_simulation(mission, ReferenceStrategy(), seed=args.seed, robots=args.robots,
-                           config=SimConfig(time_limit=args.sim_time))
+                           config=SimConfig(time_limit=limit))
     t0 = time.perf_counter()
     sim.run()
     wall = time.perf_counter() - t0

@@ -23,26 +23,29 @@ def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
 
 
 def _nearest_frontier(grid: core.GridMap, position: core.Point, min_size: int, rank: int,
-                      given_up: List[core.Point]) -> Optional[core.Path]:
+                      given_up: List[core.Point], near: float = 15.0) -> Optional[core.Path]:
     """A* to the ``rank``-th nearest reachable frontier (clamped): robots spread by index.
 
     Frontiers whose representative lies within 1 m of a point in ``given_up`` are skipped.
+    The distance field first stops at ``near`` metres; only when fewer than ``rank + 1``
+    frontiers lie that close does it cover the whole map.
     """
     fronts = core.frontiers(grid, min_cluster_size=min_size)
     if fronts and given_up:
         reps = np.array([f.representative for f in fronts])
-        near = np.linalg.norm(reps[:, None, :] - np.asarray(given_up)[None, :, :], axis=2).min(axis=1) <= 1.0
-        fronts = [f for f, skip in zip(fronts, near) if not skip]
+        close = np.linalg.norm(reps[:, None, :] - np.asarray(given_up)[None, :, :], axis=2).min(axis=1) <= 1.0
+        fronts = [f for f, skip in zip(fronts, close) if not skip]
     if not fronts:
         return None
-    field = core.distance_field(grid, position)
     reps = np.array([f.representative_cell for f in fronts])
-    d = field[reps[:, 1], reps[:, 0]]
-    reachable = [int(k) for k in np.argsort(d, kind="stable") if math.isfinite(d[k])]
-    if not reachable:
-        return None
-    k = reachable[min(rank, len(reachable) - 1)]
-    return core.astar(grid, position, fronts[k].representative)
+    for limit in (near, math.inf):
+        field = core.distance_field(grid, position, max_distance=limit)
+        d = field[reps[:, 1], reps[:, 0]]
+        reachable = [int(k) for k in np.argsort(d, kind="stable") if math.isfinite(d[k])]
+        if len(reachable) > rank or (math.isinf(limit) and reachable):
+            k = reachable[min(rank, len(reachable) - 1)]
+            return core.astar(grid, position, fronts[k].representative)
+    return None
 
 
 def _still_frontier(grid: core.GridMap, point: Optional[core.Point]) -> bool:
