@@ -131,3 +131,19 @@ def test_unreachable_goal_ends_at_once():
     walled = ascii_grid(["#######", "#..#..#", "#######"])
     sim = Simulation(walled, (1.5, 1.5), [(1.5, 1.5)], [], _params((4.5, 1.5)), ReferenceStrategy())
     assert sim.run() == "unreachable"
+
+
+def test_mapped_is_not_cleared_and_detection_matches_clearing():
+    long_hall = ascii_grid(["#" * 14, "#" + "." * 12 + "#", "#" * 14])
+    adversaries = [core.Adversary((9.5, 1.5), 1.0), core.Adversary((3.5, 1.5), 1.0)]
+    sim = Simulation(long_hall, (1.5, 1.5), [(1.5, 1.5)], adversaries, _params((12.5, 1.5)), ReferenceStrategy())
+    sim._sense(sim.robots[0])
+    k = sim.robots[0].view.knowledge
+    assert k.grid.data[1, 9] == core.FREE          # mapped from 8 m away ...
+    assert not k.cleared[1, 9]                     # ... but not cleared (detection range 3 m)
+    assert k.cleared[1, 4] and set(k.adversaries) == {1}
+    view = k.risk_view()
+    assert view.data[1, 9] == core.UNKNOWN and view.data[1, 2] == core.FREE
+    other = Knowledge.unknown_like(long_hall)
+    other.merge_from(k)
+    assert other.cleared[1, 4] and not other.cleared[1, 9]

@@ -105,12 +105,15 @@ class Simulation:
             return  # a 360-degree sensor at the same spot on a static world sees nothing new
         robot.sensed_at = view.position
         seen = core.reveal(self.truth, view.position, self.params.sensor_range)
-        view.knowledge.observe(self.truth, seen, self.t)
+        # Detection: an adversary is seen iff its cell is in sight within detection range, the
+        # same sight rule that marks cells cleared, so a cleared cell never hides one.
+        cleared = core.reveal(self.truth, view.position, min(self.params.detection_range, self.params.sensor_range))
+        view.knowledge.observe(self.truth, seen, self.t, cleared)
         for k, a in enumerate(self.adversaries):
             if k in view.knowledge.adversaries:
                 continue
-            # Detection needs range and line of sight, like the radio condition.
-            if comm.in_contact(self.truth, view.position, a.position, self.params.detection_range):
+            ax, ay = self.truth.cell_of(a.position)
+            if cleared[ay, ax]:
                 view.knowledge.learn_adversary(k, a)
         if self.find_time is None:
             gx, gy = self.truth.cell_of(self.params.goal)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, Tuple
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 
@@ -18,11 +18,14 @@ class Knowledge:
         grid: the local map; cells change only by own sensing or by communication.
         stamp: time of the newest observation of each cell [s], ``-inf`` if never seen.
         adversaries: known adversaries by id.
+        cleared: cells seen from within detection range: an adversary there would be known.
+            Sensors map farther than they detect, so mapped is not the same as cleared.
         version: grows whenever the map or the adversaries change (for strategies' caches).
     """
 
     grid: core.GridMap
     stamp: np.ndarray
+    cleared: np.ndarray
     adversaries: Dict[int, core.Adversary] = field(default_factory=dict)
     version: int = 0
 
@@ -30,18 +33,40 @@ class Knowledge:
     def unknown_like(cls, truth: core.GridMap) -> Knowledge:
         """An empty map with the ground truth's geometry."""
         data = np.full(truth.shape, core.UNKNOWN, dtype=np.int8)
-        return cls(truth.with_data(data), np.full(truth.shape, -np.inf))
+        return cls(truth.with_data(data), np.full(truth.shape, -np.inf), np.zeros(truth.shape, bool))
 
-    def observe(self, truth: core.GridMap, seen: np.ndarray, t: float) -> int:
-        """Copies the ground truth into the cells of mask ``seen``; returns newly known cells."""
+    def observe(self, truth: core.GridMap, seen: np.ndarray, t: float, cleared: Optional[np.ndarray] = None) -> int:
+        """Copies the ground truth into the cells of mask ``seen``; returns newly known cells.
+
+        Args:
+            truth: the ground truth.
+            seen: cells in sight within sensor range.
+            t: the time [s].
+            cleared: cells in sight within detection range, if any.
+        """
         data = self.grid.data
         new = int(np.count_nonzero(seen & (data < 0)))
         differs = seen & (data != truth.data)
         np.copyto(self.stamp, t, where=seen)
-        if differs.any():
+        changed = bool(differs.any())
+        if changed:
             np.copyto(data, truth.data, where=differs)
+        if cleared is not None and (cleared & ~self.cleared).any():
+            self.cleared |= cleared
+            changed = True
+        if changed:
             self.version += 1
         return new
+
+    def risk_view(self) -> core.GridMap:
+        """The map as far as adversaries go: known free cells not yet cleared count as unknown.
+
+        Potential risk zones (``eq:TEZ``) computed on this view guard against adversaries that
+        stand in mapped but uncleared space, as well as in unknown space.
+        """
+        data = self.grid.data.copy()
+        data[~self.cleared & (data >= 0) & (data < self.grid.occupied_threshold)] = core.UNKNOWN
+        return self.grid.with_data(data)
 
     def learn_adversary(self, key: int, adversary: core.Adversary) -> None:
         """Records a detected adversary."""
@@ -59,6 +84,10 @@ class Knowledge:
         changed = int(np.count_nonzero(take & (self.grid.data != other.grid.data)))
         self.grid.data[take] = other.grid.data[take]
         self.stamp[take] = other.stamp[take]
+        newly_cleared = int(np.count_nonzero(other.cleared & ~self.cleared))
+        if newly_cleared:
+            self.cleared |= other.cleared
+            changed += newly_cleared
         for key, adversary in other.adversaries.items():
             if key not in self.adversaries:
                 changed += 1

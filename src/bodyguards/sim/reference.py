@@ -22,15 +22,15 @@ def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
     return tuple((float(x), float(y)) for x, y in path.points[1:])
 
 
-def _nearest_frontier(grid: core.GridMap, position: core.Point, min_size: int, rank: int,
+def _nearest_frontier(grid: core.GridMap, targets: core.GridMap, position: core.Point, min_size: int, rank: int,
                       given_up: List[core.Point], near: float = 15.0) -> Optional[core.Path]:
-    """A* to the ``rank``-th nearest reachable frontier (clamped): robots spread by index.
+    """A* on ``grid`` to the ``rank``-th nearest reachable frontier of ``targets`` (clamped).
 
-    Frontiers whose representative lies within 1 m of a point in ``given_up`` are skipped.
-    The distance field first stops at ``near`` metres; only when fewer than ``rank + 1``
-    frontiers lie that close does it cover the whole map.
+    Robots spread by their index ``rank``. Frontiers whose representative lies within 1 m of
+    a point in ``given_up`` are skipped. The distance field first stops at ``near`` metres;
+    only when fewer than ``rank + 1`` frontiers lie that close does it cover the whole map.
     """
-    fronts = core.frontiers(grid, min_cluster_size=min_size)
+    fronts = core.frontiers(targets, min_cluster_size=min_size)
     if fronts and given_up:
         reps = np.array([f.representative for f in fronts])
         close = np.linalg.norm(reps[:, None, :] - np.asarray(given_up)[None, :, :], axis=2).min(axis=1) <= 1.0
@@ -83,22 +83,26 @@ class ReferenceStrategy:
         plan = robot.plan
         if plan.mode == "explore" and plan.target is not None and math.dist(plan.target, robot.position) < 0.5:
             given_up.append(plan.target)  # reached, yet still a frontier: its unknown cells stay unseen
-        elif (plan.mode == "explore" and plan.waypoints and _still_frontier(grid, plan.target)
-              and t - robot.last_operator_contact < self.return_period):
-            return plan  # keep going: the target is still worth reaching
-        # Return when due (a contact resets the clock), or when out of frontiers with news to share.
-        grid = fill_unknown_holes(grid, self.hole_area)
-        path = _nearest_frontier(grid, robot.position, self.min_frontier, robot.index, given_up)
+        can_return = news is not None and memory.get("stale_news") != news.time
         due = t - robot.last_operator_contact >= self.return_period
+        if (plan.mode == "explore" and plan.waypoints and not (due and can_return)
+                and _still_frontier(robot.knowledge.risk_view(), plan.target)):
+            return plan  # keep going: the target is still worth reaching (and no flip-flopping)
+        # Return when due (a contact resets the clock), or when out of frontiers with news to share.
+        # Targets are frontiers of the cleared view: mapped is not enough, the operator needs
+        # space cleared of adversaries (seen from within detection range).
+        targets = fill_unknown_holes(robot.knowledge.risk_view(), self.hole_area)
+        path = _nearest_frontier(grid, targets, robot.position, self.min_frontier, robot.index, given_up)
         unshared = robot.knowledge.version != memory.get("shared_version")
-        if news is not None and (due or (path is None and unshared)) and memory.get("stale_news") != news.time:
+        if can_return and (due or (path is None and unshared)):
             target = news.plan.target or news.position
             if math.dist(target, robot.position) < 1.0:
                 memory["stale_news"] = news.time  # nobody here: the operator moved on
-            elif grid.contains(target):
-                back = core.astar(grid, robot.position, target)
-                if back.found:
+            else:
+                back = core.astar(grid, robot.position, target) if grid.contains(target) else None
+                if back is not None and back.found:
                     return Plan(_path_points(back), "return", target)
+                memory["stale_news"] = news.time  # no known way there: explore until new news
         if path is None:
             return Plan((), "idle")
         return Plan(_path_points(path), "explore", tuple(path.points[-1]))
@@ -113,7 +117,8 @@ class ReferenceStrategy:
         if operator.memory.get("version") == version and operator.plan.waypoints:
             return operator.plan
         operator.memory["version"] = version
-        grid = fill_unknown_holes(operator.knowledge.grid, self.hole_area)
+        # Risk is judged on the cleared view: mapped but uncleared space may hide adversaries.
+        grid = fill_unknown_holes(operator.knowledge.risk_view(), self.hole_area)
         goal = operator.params.goal
         safe = core.safe_map(grid, operator.knowledge.adversary_list(), risk_range=self.risk_range,
                              min_cluster_size=self.min_frontier)
