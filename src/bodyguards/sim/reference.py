@@ -1,9 +1,10 @@
 """Reference strategy for testing the simulator (not the BodyGuards method).
 
 Robots explore the nearest frontier (robot i the i-th nearest, so a team spreads) and
-return to the operator's temporary goal every ``return_period`` seconds. The operator walks
-its known-safe shortest path: to the goal itself when its safe map reaches it, otherwise to
-the safe-map frontier with the smallest estimated-via-distance to the goal.
+return to the operator's temporary goal every ``return_period`` seconds. The operator is
+the paper's (:mod:`bodyguards.strategy.operator`): it walks its known-safe shortest path to
+the goal once its safe map reaches it, otherwise to the safe-map frontier with the smallest
+estimated-via-distance to the goal.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.holes import fill_unknown_holes
+from bodyguards.strategy.operator import OperatorParams, plan_operator
 
 
 def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
@@ -70,6 +72,8 @@ class ReferenceStrategy:
         self.min_frontier = min_frontier
         self.risk_range = risk_range
         self.hole_area = hole_area  # [m^2] enclosed unknown pockets up to this size count as obstacles
+        self.operator_params = OperatorParams(risk_range=risk_range, min_cluster_size=min_frontier,
+                                              hole_area=hole_area)
 
     def plan_robot(self, t: float, robot: AgentView) -> Plan:
         """Explore, or head back to the operator once ``return_period`` has passed."""
@@ -108,7 +112,7 @@ class ReferenceStrategy:
         return Plan(_path_points(path), "explore", tuple(path.points[-1]))
 
     def plan_operator(self, t: float, operator: AgentView) -> Plan:
-        """The shortest known-safe path to the goal, or to the best safe frontier.
+        """The risk-aware operator of :mod:`bodyguards.strategy.operator`.
 
         With no new information since the last plan, the rest of that plan is kept: the same
         knowledge gives the same plan.
@@ -118,24 +122,8 @@ class ReferenceStrategy:
             return operator.plan
         operator.memory["version"] = version
         # Risk is judged on the cleared view: mapped but uncleared space may hide adversaries.
-        grid = fill_unknown_holes(operator.knowledge.risk_view(), self.hole_area)
-        goal = operator.params.goal
-        safe = core.safe_map(grid, operator.knowledge.adversary_list(), risk_range=self.risk_range,
-                             min_cluster_size=self.min_frontier)
-        gx, gy = grid.cell_of(goal, "goal")
-        if safe.grid.known_free()[gy, gx]:
-            path = core.astar(safe.grid, operator.position, goal)
-            if path.found:
-                return Plan(_path_points(path), "move", goal, path.length)
-        fronts = core.frontiers(safe.grid, min_cluster_size=self.min_frontier)
-        if not fronts:
-            return Plan((), "wait", operator.position)
-        d = core.distance_field(safe.grid, operator.position)
-        g = core.distance_field(safe.grid, goal, core.Traversal.UNKNOWN_FREE)
-        reps = np.array([f.representative_cell for f in fronts])
-        chi = d[reps[:, 1], reps[:, 0]] + g[reps[:, 1], reps[:, 0]]
-        k = int(np.argmin(chi))
-        if not math.isfinite(chi[k]):
-            return Plan((), "wait", operator.position)
-        path = core.astar(safe.grid, operator.position, fronts[k].representative)
-        return Plan(_path_points(path), "move", fronts[k].representative, float(chi[k]))
+        decision = plan_operator(operator.position, operator.knowledge.risk_view(),
+                                 operator.knowledge.adversary_list(), operator.params.goal, self.operator_params)
+        estimate = decision.estimate if math.isfinite(decision.estimate) else None
+        mode = "move" if decision.path else "wait"
+        return Plan(decision.path, mode, decision.target, estimate)

@@ -1,0 +1,121 @@
+"""The operator's motion strategy: ``eq:map-update``, ``eq:temporary-h-goal``, ``eq:operator-plan``.
+
+From its own map and known adversaries the operator computes potential risk zones and the
+safe map, picks the temporary goal among the safe map's frontiers by the estimated-via-distance
+to ``p_G`` (or the goal itself once the safe map reaches it), and follows the A* safe path,
+shortcut by the core's OMPL simplifier, at its speed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Optional, Sequence, Tuple
+
+import numpy as np
+
+from bodyguards import core
+from bodyguards.strategy.holes import fill_unknown_holes
+
+
+@dataclass(frozen=True)
+class OperatorParams:
+    """Parameters of the operator strategy.
+
+    Attributes:
+        risk_range: radius of potential risk zones [m] (the adversaries' risk range).
+        sample_step: boundary sampling of the zones [m].
+        min_cluster_size: frontier clusters smaller than this give no zone and no goal [cells].
+        hole_area: unknown pockets up to this area are obstacles [m^2].
+        simplify: shortcut the A* path with OMPL (never longer, never leaving safe space).
+    """
+
+    risk_range: float = 3.0
+    sample_step: float = 0.4
+    min_cluster_size: int = 3
+    hole_area: float = 0.3
+    simplify: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("risk_range", "sample_step"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
+        if self.min_cluster_size < 1:
+            raise ValueError(f"min_cluster_size: must be >= 1, got {self.min_cluster_size}")
+        if not self.hole_area >= 0:
+            raise ValueError(f"hole_area: must be >= 0, got {self.hole_area}")
+
+
+@dataclass(frozen=True)
+class OperatorPlan:
+    """The operator's decision.
+
+    Attributes:
+        path: waypoints after the current position [m]; empty = stay (wait).
+        target: the temporary goal ``p_g-hat``, or ``p_G`` itself [m].
+        estimate: estimated remaining distance to ``p_G`` via the target [m] (inf if none).
+        to_goal: True when the path ends at ``p_G``.
+    """
+
+    path: Tuple[core.Point, ...]
+    target: core.Point
+    estimate: float
+    to_goal: bool
+
+
+def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
+                      params: OperatorParams = OperatorParams()) -> core.SafeMap:
+    """``eq:map-update``: the safe map of the operator's view (holes filled first)."""
+    grid = fill_unknown_holes(view, params.hole_area)
+    return core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
+                         min_cluster_size=params.min_cluster_size)
+
+
+def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int
+                  ) -> Tuple[Optional[core.Frontier], float, np.ndarray]:
+    """Best frontier by ``chi(p, f, p_G)`` on ``safe``, its value [m], and the field d from ``position``."""
+    d = core.distance_field(safe, position)
+    fronts = core.frontiers(safe, min_cluster_size=min_cluster_size)
+    if not fronts:
+        return None, math.inf, d
+    g = core.distance_field(safe, goal, core.Traversal.UNKNOWN_FREE)
+    reps = np.array([f.representative_cell for f in fronts])
+    chi = d[reps[:, 1], reps[:, 0]] + g[reps[:, 1], reps[:, 0]]
+    k = int(np.argmin(chi))
+    return fronts[k], float(chi[k]), d
+
+
+def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequence[core.Adversary],
+                  goal: core.Point, params: OperatorParams = OperatorParams()) -> OperatorPlan:
+    """The operator's safe plan from its own knowledge (``eq:temporary-h-goal``, ``eq:operator-plan``).
+
+    Args:
+        position: where the operator stands [m].
+        view: its map as far as adversaries go (uncleared space unknown).
+        adversaries: the adversaries it knows of.
+        goal: ``p_G`` [m].
+        params: strategy parameters.
+    """
+    safe = safe_operator_map(view, adversaries, params).grid
+    gx, gy = safe.cell_of(goal, "goal")
+    target: Optional[core.Point] = None
+    estimate = math.inf
+    to_goal = False
+    if safe.known_free()[gy, gx]:
+        d = core.distance_field(safe, position)
+        if math.isfinite(d[gy, gx]):
+            target, estimate, to_goal = goal, float(d[gy, gx]), True
+    if target is None:
+        best, estimate, _ = via_estimates(safe, position, goal, params.min_cluster_size)
+        if best is None or not math.isfinite(estimate):
+            return OperatorPlan((), position, math.inf, False)
+        target = best.representative
+    path = core.astar(safe, position, target)
+    if not path.found:
+        return OperatorPlan((), position, math.inf, False)
+    if params.simplify and len(path.cells) > 2:
+        points, _ = core.simplify_path(safe, path.cells)
+        waypoints = tuple((float(x), float(y)) for x, y in points[1:])
+    else:
+        waypoints = tuple((float(x), float(y)) for x, y in path.points[1:])
+    return OperatorPlan(waypoints, target, estimate, to_goal)
