@@ -149,6 +149,11 @@ class Simulation:
             a.view.operator_news = b.view.operator_news = newest
             contact_time = max(a.view.last_operator_contact, b.view.last_operator_contact)
             a.view.last_operator_contact = b.view.last_operator_contact = contact_time
+            for me, other in ((a, b), (b, a)):
+                me.view.peer_plans[other.view.name] = (self.t, other.view.plan)
+                for name, (when, plan) in other.view.peer_plans.items():
+                    if name != me.view.name and when > me.view.peer_plans.get(name, (-math.inf, None))[0]:
+                        me.view.peer_plans[name] = (when, plan)
 
     # ---- motion --------------------------------------------------------------------
     def _move(self, agent: Agent, dt: float) -> None:
@@ -188,6 +193,8 @@ class Simulation:
         t0 = time.perf_counter()
         plan = (self.strategy.plan_robot if robot else self.strategy.plan_operator)(self.t, agent.view)
         self.timings["robot_cycle" if robot else "operator_cycle"].append((time.perf_counter() - t0) * 1e3)
+        for kind, samples in agent.view.memory.pop("timings", {}).items():
+            self.timings.setdefault(kind, []).extend(samples)
         agent.view.plan = plan
         if not robot and plan.estimate is not None:
             self.estimates.append((self.t, plan.estimate))

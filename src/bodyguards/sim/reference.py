@@ -17,7 +17,7 @@ import numpy as np
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.holes import fill_unknown_holes
-from bodyguards.strategy.operator import OperatorParams, plan_operator
+from bodyguards.strategy.operator import OperatorParams, operator_step
 
 
 def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
@@ -112,18 +112,5 @@ class ReferenceStrategy:
         return Plan(_path_points(path), "explore", tuple(path.points[-1]))
 
     def plan_operator(self, t: float, operator: AgentView) -> Plan:
-        """The risk-aware operator of :mod:`bodyguards.strategy.operator`.
-
-        With no new information since the last plan, the rest of that plan is kept: the same
-        knowledge gives the same plan.
-        """
-        version = operator.knowledge.version
-        if operator.memory.get("version") == version and operator.plan.waypoints:
-            return operator.plan
-        operator.memory["version"] = version
-        # Risk is judged on the cleared view: mapped but uncleared space may hide adversaries.
-        decision = plan_operator(operator.position, operator.knowledge.risk_view(),
-                                 operator.knowledge.adversary_list(), operator.params.goal, self.operator_params)
-        estimate = decision.estimate if math.isfinite(decision.estimate) else None
-        mode = "move" if decision.path else "wait"
-        return Plan(decision.path, mode, decision.target, estimate)
+        """The risk-aware operator of :mod:`bodyguards.strategy.operator`."""
+        return operator_step(operator, self.operator_params)

@@ -7,7 +7,7 @@ the time as an argument, and never sleep or read clocks.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional, Protocol, Tuple
+from typing import Dict, Optional, Protocol, Tuple
 
 from bodyguards import core
 from bodyguards.sim.knowledge import Knowledge
@@ -66,7 +66,9 @@ class AgentView:
         plan: the plan it is following.
         operator_news: a robot's latest news of the operator (None before any).
         last_operator_contact: time of the robot's last exchange with the operator [s].
-        memory: free storage for the strategy, kept between calls.
+        peer_plans: the latest plan heard from each other robot, with its time, by name.
+        memory: free storage for the strategy, kept between calls. A strategy may leave
+            ``memory["timings"] = {kind: [ms, ...]}``; the simulator collects and clears it.
     """
 
     name: str
@@ -77,6 +79,7 @@ class AgentView:
     plan: Plan = Plan()
     operator_news: Optional[OperatorNews] = None
     last_operator_contact: float = 0.0
+    peer_plans: Dict[str, Tuple[float, Plan]] = field(default_factory=dict)
     memory: dict = field(default_factory=dict)
 
 

@@ -49,6 +49,7 @@ def next_frontier_costs(
     risk_range: float = 3.0,
     sample_step: float = 0.4,
     min_cluster_size: int = 1,
+    nav_map: core.GridMap | None = None,
 ) -> list[FrontierCost]:
     """Costs of every frontier of the robot's map, cheapest first.
 
@@ -60,12 +61,15 @@ def next_frontier_costs(
     it would clear, so they may not cut the operator off from it.
 
     Costs come from three distance fields (robot, operator, goal), not one A* per frontier.
+    ``nav_map``, when given, is the map the robot drives on (its frontiers and ``chi`` still
+    come from ``robot_map``, e.g. a view where uncleared space is unknown).
     """
     fronts = core.frontiers(robot_map, min_cluster_size=min_cluster_size)
     if not fronts:
         return []
-    safe = core.safe_map(robot_map, adversaries, risk_range=risk_range, sample_step=sample_step)
-    d_robot = core.distance_field(robot_map, robot_position)
+    safe = core.safe_map(robot_map, adversaries, risk_range=risk_range, sample_step=sample_step,
+                         min_cluster_size=min_cluster_size)
+    d_robot = core.distance_field(nav_map if nav_map is not None else robot_map, robot_position)
     d_operator = core.distance_field(robot_map, operator_position, blocked=safe.risk)
     g_goal = core.distance_field(safe.grid, goal, core.Traversal.UNKNOWN_FREE)
     reps = np.array([f.representative_cell for f in fronts], dtype=np.intp)

@@ -119,3 +119,22 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
     else:
         waypoints = tuple((float(x), float(y)) for x, y in path.points[1:])
     return OperatorPlan(waypoints, target, estimate, to_goal)
+
+
+def operator_step(operator, params: OperatorParams = OperatorParams()):
+    """The operator's plan for the simulator's agent view (``bodyguards.sim.strategy_api``).
+
+    Replans when its knowledge changed (``Knowledge.version``) or its plan ran out; otherwise
+    keeps the rest of the plan, since the same knowledge gives the same plan. Risk is judged
+    on the cleared view: mapped but uncleared space may hide adversaries.
+    """
+    from bodyguards.sim.strategy_api import Plan
+
+    version = operator.knowledge.version
+    if operator.memory.get("version") == version and operator.plan.waypoints:
+        return operator.plan
+    operator.memory["version"] = version
+    decision = plan_operator(operator.position, operator.knowledge.risk_view(), operator.knowledge.adversary_list(),
+                             operator.params.goal, params)
+    estimate = decision.estimate if math.isfinite(decision.estimate) else None
+    return Plan(decision.path, "move" if decision.path else "wait", decision.target, estimate)
