@@ -13,8 +13,9 @@ from typing import Callable, Dict
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
+from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 
-METHODS: Dict[str, Callable[[], object]] = {"reference": ReferenceStrategy}
+METHODS: Dict[str, Callable[[], object]] = {"bodyguards": BodyGuardsStrategy, "reference": ReferenceStrategy}
 
 
 def _load(path: str):

@@ -1,0 +1,485 @@
+"""Return events of ``eq:sub-problem``: when and where a robot goes back to the operator.
+
+The robot searches candidate pairs ``(p'_r, p_com)``: a waypoint ``p'_r`` of its own plan
+``Gamma_r`` where it leaves that plan, and a point ``p_com`` of the operator's estimated plan
+``Gamma_h`` where the two meet. For each pair a two-variable LP over ``(t_com, t_w)``
+(``subeq:t_com-1``..``subeq:com-time``) gives the earliest meeting time, and the pair's
+objective is the operator's estimated arrival time at the target ``p_G`` once it holds the
+robot's map and adversaries (``chi`` of ``def:via-distance`` on ``M-bar'_h``, via the
+temporary goal ``p'_g`` of ``subeq:p_g``). The best pair is compared with not returning at all.
+
+Meeting a point needs no clock: the operator, who knows nothing of the meeting, follows its
+plan at ``v_h`` and may only wait at its temporary goal ``p_g-hat`` (``subeq:com-time``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import List, Optional, Tuple
+
+import numpy as np
+from ortools.linear_solver import pywraplp
+
+from bodyguards import core
+from bodyguards.strategy.holes import fill_unknown_holes
+
+Point = core.Point
+
+_T_COM = "t_com"
+_T_W = "t_w"
+_OPERATOR_ARRIVAL = "operator_arrival"
+_ROBOT_ARRIVAL = "robot_arrival"
+
+
+@dataclass(frozen=True)
+class ReturnParams:
+    """Settings of the return optimisation.
+
+    Attributes:
+        risk_range: radius of the potential risk zones of ``def:TEZ`` [m], > 0.
+        sample_step: boundary sampling step of the zones [m], > 0.
+        min_cluster_size: frontier clusters smaller than this are ignored, both as zone
+            sources and as temporary goals [cells], >= 1.
+        hole_area: unknown pockets up to this area are filled before the safe maps
+            (:func:`~bodyguards.strategy.holes.fill_unknown_holes`) [m^2], >= 0.
+        spacing: arc spacing of the candidate points along both plans [m], > 0.
+        max_robot_candidates: most candidates ``p'_r``, the robot's position and its last
+            waypoint included, >= 2.
+        max_meeting_candidates: most candidates ``p_com``, the operator's temporary goal
+            included, >= 1.
+        margin: a return must beat not returning by this much [s], >= 0.
+    """
+
+    risk_range: float = 3.0
+    sample_step: float = 0.4
+    min_cluster_size: int = 3
+    hole_area: float = 0.3
+    spacing: float = 2.0
+    max_robot_candidates: int = 8
+    max_meeting_candidates: int = 8
+    margin: float = 5.0
+
+    def __post_init__(self) -> None:
+        for name in ("risk_range", "sample_step", "spacing"):
+            value = getattr(self, name)
+            if not (_is_real(value) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
+        for name in ("hole_area", "margin"):
+            value = getattr(self, name)
+            if not (_is_real(value) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name}: must be a finite number >= 0, got {value!r}")
+        for name, lowest in (("min_cluster_size", 1), ("max_robot_candidates", 2), ("max_meeting_candidates", 1)):
+            value = getattr(self, name)
+            if not (_is_int(value) and value >= lowest):
+                raise ValueError(f"{name}: must be an integer >= {lowest}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class ReturnPlan:
+    """The best return event: the solution of ``eq:sub-problem``.
+
+    The robot follows its plan up to ``robot_waypoint``, then the shortest path on its map to
+    ``meeting_point`` (``eq:robot-plan``), and exchanges information there at ``meeting_time``.
+
+    Attributes:
+        robot_index: index of ``p'_r`` in ``[robot_position, *robot_path]``: 0 is the robot's
+            current position, ``k >= 1`` is ``robot_path[k - 1]``.
+        robot_waypoint: ``p'_r`` [m].
+        meeting_point: ``p_com`` [m], on the operator's estimated plan.
+        meeting_time: ``t_com`` [s].
+        wait_time: ``t_w`` [s], > 0 only when ``meeting_point`` is the operator's temporary goal.
+        objective: ``t_com + chi_after(p_com) / v_h``, the operator's estimated arrival time at
+            ``p_G`` after the exchange [s].
+    """
+
+    robot_index: int
+    robot_waypoint: Point
+    meeting_point: Point
+    meeting_time: float
+    wait_time: float
+    objective: float
+
+
+@dataclass(frozen=True)
+class ReturnDecision:
+    """Whether returning pays, and the best return.
+
+    Attributes:
+        best: the best plan; None when no candidate pair is feasible with a finite objective.
+        baseline: the operator's estimated arrival time at ``p_G`` without a return [s]; inf
+            when, by its own map, the operator cannot reach it.
+        lp_solves: LPs solved.
+        margin: the margin the decision used [s].
+    """
+
+    best: Optional[ReturnPlan]
+    baseline: float
+    lp_solves: int
+    margin: float
+
+    @property
+    def should_return(self) -> bool:
+        """True when the best return beats not returning by more than ``margin``."""
+        return self.best is not None and self.best.objective < self.baseline - self.margin
+
+
+def _is_real(value: object) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
+def _meeting_model(solver: pywraplp.Solver) -> Tuple[pywraplp.Variable, pywraplp.Variable,
+                                                        pywraplp.Constraint, pywraplp.Constraint]:
+    """The LP's variables and constraints in ``solver``, built when the solver is empty."""
+    if solver.NumVariables() == 0 and solver.NumConstraints() == 0:
+        inf = solver.infinity()
+        t_com = solver.NumVar(-inf, inf, _T_COM)
+        t_w = solver.NumVar(0.0, inf, _T_W)
+        operator_arrival = solver.Constraint(0.0, 0.0, _OPERATOR_ARRIVAL)  # t_com - t_w = t + d / v_h
+        operator_arrival.SetCoefficient(t_com, 1.0)
+        operator_arrival.SetCoefficient(t_w, -1.0)
+        robot_arrival = solver.Constraint(0.0, inf, _ROBOT_ARRIVAL)  # t_com >= t + chi_r / v_r
+        robot_arrival.SetCoefficient(t_com, 1.0)
+        solver.Objective().SetCoefficient(t_com, 1.0)
+        solver.Objective().SetMinimization()
+        return t_com, t_w, operator_arrival, robot_arrival
+    t_com = solver.LookupVariable(_T_COM)
+    t_w = solver.LookupVariable(_T_W)
+    operator_arrival = solver.LookupConstraint(_OPERATOR_ARRIVAL)
+    robot_arrival = solver.LookupConstraint(_ROBOT_ARRIVAL)
+    if (solver.NumVariables() != 2 or solver.NumConstraints() != 2
+            or any(x is None for x in (t_com, t_w, operator_arrival, robot_arrival))):
+        raise ValueError("solver: expected an empty solver or one last used by solve_meeting_lp")
+    return t_com, t_w, operator_arrival, robot_arrival
+
+
+def solve_meeting_lp(
+    t: float,
+    operator_arc: float,
+    v_h: float,
+    robot_travel: float,
+    v_r: float,
+    can_wait: bool,
+    solver: Optional[pywraplp.Solver] = None,
+) -> Optional[Tuple[float, float]]:
+    """The LP of ``eq:sub-problem`` for one pair ``(p'_r, p_com)``, solved with OR-Tools GLOP.
+
+    Minimises ``t_com`` subject to ``t_com = t + operator_arc / v_h + t_w`` (``subeq:t_com-1``),
+    ``t_com >= t + robot_travel / v_r`` (``subeq:t_com-2``), ``t_w >= 0`` (``subeq:wait-time``)
+    and ``t_w = 0`` unless ``can_wait`` (``subeq:com-time``: the operator can only wait at its
+    current temporary goal).
+
+    Args:
+        t: current time [s].
+        operator_arc: the operator's travel to ``p_com`` along its plan [m], >= 0; inf never arrives.
+        v_h: operator speed [m/s], > 0.
+        robot_travel: ``chi(p_r, p'_r, p_com, M_r)``, the robot's travel to ``p_com`` [m], >= 0;
+            inf never arrives.
+        v_r: robot speed [m/s], > 0.
+        can_wait: True when ``p_com`` is the operator's temporary goal.
+        solver: a GLOP solver to reuse across calls: empty, or last used by this function. The
+            model is built in it once; later calls only change bounds and re-solve. A fresh
+            solver is made when None.
+
+    Returns:
+        ``(t_com, t_w)`` [s], or None when the LP is infeasible (the robot arrives after the
+        operator has passed ``p_com``, or either never arrives).
+
+    Raises:
+        ValueError: naming the argument, for a non-finite ``t``, a non-positive or non-finite
+            speed, a negative or NaN distance, or an unusable ``solver``.
+        RuntimeError: when GLOP neither solves the LP nor proves it infeasible.
+    """
+    if not (_is_real(t) and math.isfinite(t)):
+        raise ValueError(f"t: must be a finite time [s], got {t!r}")
+    for name, speed in (("v_h", v_h), ("v_r", v_r)):
+        if not (_is_real(speed) and math.isfinite(speed) and speed > 0):
+            raise ValueError(f"{name}: must be a finite speed > 0 [m/s], got {speed!r}")
+    for name, dist in (("operator_arc", operator_arc), ("robot_travel", robot_travel)):
+        if not (_is_real(dist) and dist >= 0):  # NaN fails too
+            raise ValueError(f"{name}: must be a distance >= 0 [m], got {dist!r}")
+    if math.isinf(operator_arc) or math.isinf(robot_travel):
+        return None
+    if solver is None:
+        solver = pywraplp.Solver.CreateSolver("GLOP")
+        if solver is None:
+            raise RuntimeError("OR-Tools: the GLOP solver is unavailable")
+    t_com, t_w, operator_arrival, robot_arrival = _meeting_model(solver)
+    operator_time = float(t) + float(operator_arc) / float(v_h)
+    robot_time = float(t) + float(robot_travel) / float(v_r)
+    operator_arrival.SetBounds(operator_time, operator_time)
+    robot_arrival.SetBounds(robot_time, solver.infinity())
+    t_w.SetBounds(0.0, solver.infinity() if can_wait else 0.0)
+    status = solver.Solve()
+    if status == pywraplp.Solver.INFEASIBLE:
+        return None
+    if status != pywraplp.Solver.OPTIMAL:
+        raise RuntimeError(f"GLOP: meeting LP ended with status {status}")
+    wait = max(0.0, t_w.solution_value()) if can_wait else 0.0
+    return t_com.solution_value(), wait
+
+
+def merge_maps(operator_map: core.GridMap, robot_map: core.GridMap) -> core.GridMap:
+    """The operator's map after an exchange: the robot's known cells, the operator's elsewhere.
+
+    Raises:
+        ValueError: when the two maps differ in shape, resolution or origin.
+    """
+    if operator_map.shape != robot_map.shape:
+        raise ValueError(f"robot_map: shape {robot_map.shape} differs from operator_map's {operator_map.shape}")
+    if operator_map.resolution != robot_map.resolution or operator_map.origin != robot_map.origin:
+        raise ValueError(
+            f"robot_map: geometry (resolution {robot_map.resolution}, origin {robot_map.origin}) differs from "
+            f"operator_map's ({operator_map.resolution}, {operator_map.origin})"
+        )
+    merged = np.where(robot_map.data >= 0, robot_map.data, operator_map.data).astype(np.int8)
+    return operator_map.with_data(np.ascontiguousarray(merged))
+
+
+def _merge_adversaries(*groups: Sequence[core.Adversary]) -> List[core.Adversary]:
+    """The union of adversary lists, first occurrence of each position kept."""
+    seen = set()
+    out = []
+    for group in groups:
+        for adversary in group:
+            key = (float(adversary.position[0]), float(adversary.position[1]))
+            if key not in seen:
+                seen.add(key)
+                out.append(adversary)
+    return out
+
+
+@dataclass(frozen=True)
+class _Estimate:
+    """What ``chi(p, p_g, p_G, M-bar)`` minimised over frontiers needs, computed once per map."""
+
+    safe: core.GridMap
+    rows: np.ndarray
+    cols: np.ndarray
+    goal_via: np.ndarray  # g(f, p_G) at each frontier representative [m]
+    goal_cell: Tuple[int, int]
+    goal_free: bool
+
+    def chi(self, point: Point) -> float:
+        """The operator's estimated distance [m] from ``point`` to ``p_G`` (inf if none)."""
+        d = core.distance_field(self.safe, point)
+        if self.goal_free:
+            direct = d[self.goal_cell[1], self.goal_cell[0]]
+            if math.isfinite(direct):
+                return float(direct)
+        if self.rows.size == 0:
+            return math.inf
+        return float(np.min(d[self.rows, self.cols] + self.goal_via))
+
+
+def _estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal: Point,
+              params: ReturnParams) -> _Estimate:
+    """``M-bar`` of ``eq:map-update`` for ``view`` and the goal-side terms of ``chi``."""
+    filled = fill_unknown_holes(view, params.hole_area)
+    safe = core.safe_map(filled, adversaries, params.risk_range, params.sample_step,
+                         min_cluster_size=params.min_cluster_size).grid
+    gx, gy = safe.cell_of(goal, "goal")
+    fronts = core.frontiers(safe, min_cluster_size=params.min_cluster_size)
+    reps = np.array([f.representative_cell for f in fronts], dtype=np.intp).reshape(-1, 2)
+    rows, cols = reps[:, 1], reps[:, 0]
+    if fronts:
+        g_goal = core.distance_field(safe, goal, core.Traversal.UNKNOWN_FREE)
+        goal_via = g_goal[rows, cols]
+    else:
+        goal_via = np.empty(0, dtype=np.float64)
+    goal_free = bool(safe.known_free()[gy, gx])
+    return _Estimate(safe, rows, cols, goal_via, (gx, gy), goal_free)
+
+
+def _polyline(start: Point, path: Sequence[Point], name: str) -> np.ndarray:
+    """``(N + 1, 2)`` array ``[start, *path]``, checked finite."""
+    try:
+        pts = np.array([tuple(start), *(tuple(p) for p in path)], dtype=np.float64).reshape(-1, 2)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a sequence of (x, y) points in metres") from None
+    if not np.isfinite(pts).all():
+        raise ValueError(f"{name}: points must be finite")
+    return pts
+
+
+def _arcs(pts: np.ndarray) -> np.ndarray:
+    """Cumulative arc length [m] at each vertex of a polyline."""
+    return np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))))
+
+
+def _spread(n: int, budget: int) -> List[int]:
+    """``budget`` of ``range(n)`` spread evenly (bin centres), or all of them."""
+    if n <= budget:
+        return list(range(n))
+    return [(2 * j + 1) * n // (2 * budget) for j in range(budget)]
+
+
+def _robot_candidates(arcs: np.ndarray, spacing: float, budget: int) -> List[int]:
+    """Vertex indices ``p'_r``: 0, the first vertex past each multiple of ``spacing``, the last."""
+    last = arcs.size - 1
+    picked = []
+    for k in range(1, last):
+        if math.floor(arcs[k] / spacing) > math.floor(arcs[k - 1] / spacing):
+            picked.append(k)
+    if last == 0:
+        return [0]
+    return [0] + [picked[j] for j in _spread(len(picked), budget - 2)] + [last]
+
+
+def _meeting_candidates(pts: np.ndarray, arcs: np.ndarray, spacing: float, budget: int,
+                        free: np.ndarray, grid: core.GridMap) -> List[Tuple[Point, float]]:
+    """``(p_com, arc)`` every ``spacing`` metres along the operator plan, its end last.
+
+    A point interpolated onto a cell the operator's safe map does not hold free (a segment
+    grazing a corner) moves to the nearer end of its segment.
+    """
+    total = float(arcs[-1])
+    samples = []
+    m = 1
+    while m * spacing < total - 1e-9:
+        s = m * spacing
+        k = int(np.searchsorted(arcs, s, side="right")) - 1
+        k = min(max(k, 0), arcs.size - 2)
+        seg = arcs[k + 1] - arcs[k]
+        u = (s - arcs[k]) / seg if seg > 0 else 0.0
+        point = pts[k] + u * (pts[k + 1] - pts[k])
+        xy = (float(point[0]), float(point[1]))
+        on_free = False
+        if grid.contains(xy):
+            cx, cy = grid.cell_of(xy)
+            on_free = bool(free[cy, cx])
+        if not on_free:
+            j = k if u < 0.5 else k + 1
+            point, s = pts[j], float(arcs[j])
+        samples.append(((float(point[0]), float(point[1])), float(s)))
+        m += 1
+    goal = (float(pts[-1][0]), float(pts[-1][1]))
+    return [samples[j] for j in _spread(len(samples), budget - 1)] + [(goal, total)]
+
+
+def optimize_return(
+    t: float,
+    robot_position: Point,
+    robot_path: Sequence[Point],
+    robot_nav: core.GridMap,
+    robot_view: core.GridMap,
+    robot_adversaries: Sequence[core.Adversary],
+    operator_position: Point,
+    operator_path: Sequence[Point],
+    operator_view: core.GridMap,
+    operator_adversaries: Sequence[core.Adversary],
+    goal: Point,
+    v_r: float,
+    v_h: float,
+    params: ReturnParams = ReturnParams(),
+) -> ReturnDecision:
+    """Solve ``eq:sub-problem`` over candidate pairs and compare with not returning.
+
+    After the exchange the operator holds ``M'_h = merge_maps(operator_view, robot_view)`` and
+    the union of both adversary lists; ``M-bar'_h`` is ``eq:map-update`` of it (small unknown
+    holes filled first). ``chi_after(p)`` is the operator's estimated distance from ``p`` to
+    ``p_G`` on ``M-bar'_h``: the known-free distance when ``p_G`` is known free and reachable,
+    else ``min_f d(p, f) + g(f, p_G)`` over its frontiers (``def:via-distance``,
+    ``eq:temporary-h-goal``). Without a return the operator walks its plan to ``p_g-hat`` and
+    goes on by ``chi_before``, the same quantity on its current ``M-bar_h``.
+
+    Candidates ``p_com`` lie every ``params.spacing`` metres along the operator plan (at most
+    ``params.max_meeting_candidates``, ``p_g-hat`` always among them; only there may the operator
+    wait). Candidates ``p'_r`` are the robot's position and the first waypoint past every
+    ``params.spacing`` metres of its plan (at most ``params.max_robot_candidates``, the last
+    waypoint always among them). The robot's travel is its plan's arc to ``p'_r`` plus the
+    unknown-as-free distance on ``robot_nav`` from ``p'_r`` to ``p_com``. Pairs with infinite
+    travel or infinite ``chi_after(p_com)`` are skipped without an LP. Ties go to the earlier
+    ``p'_r``, then the earlier ``p_com``.
+
+    Args:
+        t: current time [s].
+        robot_position: ``p_r`` [m].
+        robot_path: the robot's remaining plan ``Gamma_r``, waypoints after ``p_r`` [m].
+        robot_nav: the robot's occupancy map ``M_r``, for its own travel.
+        robot_view: the robot's map as far as adversaries go (uncleared space unknown).
+        robot_adversaries: adversaries the robot knows.
+        operator_position: ``p_h`` [m], as the robot estimates it.
+        operator_path: the operator's estimated remaining plan ``Gamma_h`` after ``p_h``; its
+            last point is the temporary goal ``p_g-hat``. Empty: the operator waits at ``p_h``.
+        operator_view: the robot's estimate of the operator's map (same geometry as ``robot_view``).
+        operator_adversaries: the adversaries the operator knows, as the robot estimates them.
+        goal: the target ``p_G`` [m].
+        v_r: robot speed [m/s], > 0.
+        v_h: operator speed [m/s], > 0.
+        params: settings.
+
+    Returns:
+        The decision; ``should_return`` tells whether the best plan is worth it.
+
+    Raises:
+        ValueError: naming the argument, for bad speeds, points, maps or params.
+    """
+    if not isinstance(params, ReturnParams):
+        raise ValueError(f"params: expected ReturnParams, got {type(params).__name__}")
+    if not (_is_real(t) and math.isfinite(t)):
+        raise ValueError(f"t: must be a finite time [s], got {t!r}")
+    for name, speed in (("v_r", v_r), ("v_h", v_h)):
+        if not (_is_real(speed) and math.isfinite(speed) and speed > 0):
+            raise ValueError(f"{name}: must be a finite speed > 0 [m/s], got {speed!r}")
+    robot_pts = _polyline(robot_position, robot_path, "robot_path")
+    operator_pts = _polyline(operator_position, operator_path, "operator_path")
+    merged = merge_maps(operator_view, robot_view)
+
+    before = _estimate(operator_view, list(operator_adversaries), goal, params)
+    after = _estimate(merged, _merge_adversaries(operator_adversaries, robot_adversaries), goal, params)
+
+    operator_arcs = _arcs(operator_pts)
+    temporary_goal = (float(operator_pts[-1][0]), float(operator_pts[-1][1]))
+    baseline = float(t) + (float(operator_arcs[-1]) + before.chi(temporary_goal)) / v_h
+
+    robot_arcs = _arcs(robot_pts)
+    robot_idx = _robot_candidates(robot_arcs, params.spacing, params.max_robot_candidates)
+    robot_cells = [robot_nav.cell_of((float(robot_pts[k][0]), float(robot_pts[k][1])), "robot_path")
+                   for k in robot_idx]
+    meetings = _meeting_candidates(operator_pts, operator_arcs, params.spacing, params.max_meeting_candidates,
+                                   before.safe.known_free(), before.safe)
+    last_meeting = len(meetings) - 1
+
+    # One chi_after and one robot distance field per distinct p_com cell.
+    cache = {}
+    per_meeting = []
+    for point, _ in meetings:
+        cell = after.safe.cell_of(point, "operator_path")
+        if cell not in cache:
+            chi = after.chi(point)
+            travel = None
+            if math.isfinite(chi):
+                field = core.distance_field(robot_nav, point, core.Traversal.UNKNOWN_FREE)
+                travel = np.array([field[cy, cx] for cx, cy in robot_cells], dtype=np.float64)
+            cache[cell] = (chi, travel)
+        per_meeting.append(cache[cell])
+
+    solver = pywraplp.Solver.CreateSolver("GLOP")
+    if solver is None:
+        raise RuntimeError("OR-Tools: the GLOP solver is unavailable")
+    best = None
+    solves = 0
+    for i, k in enumerate(robot_idx):
+        for j, (point, arc) in enumerate(meetings):
+            chi, travel = per_meeting[j]
+            if travel is None:
+                continue
+            robot_travel = float(robot_arcs[k]) + float(travel[i])
+            if not math.isfinite(robot_travel):
+                continue
+            solves += 1
+            solution = solve_meeting_lp(t, arc, v_h, robot_travel, v_r, j == last_meeting, solver)
+            if solution is None:
+                continue
+            t_com, t_w = solution
+            objective = t_com + chi / v_h
+            if best is None or objective < best.objective:
+                waypoint = (float(robot_pts[k][0]), float(robot_pts[k][1]))
+                best = ReturnPlan(k, waypoint, point, t_com, t_w, objective)
+    return ReturnDecision(best, baseline, solves, params.margin)

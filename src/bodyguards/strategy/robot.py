@@ -1,0 +1,228 @@
+"""The dual-mode robot: frontier exploration (``eq:next-frontier``, ``eq:update_frontier``) and
+optimised return events (``eq:sub-problem``, ``eq:robot-plan``).
+
+The robot keeps an estimate of the operator: its position, advanced along the plan it last
+heard for the time since at the operator's speed, and its map, what the robot gave it at that
+exchange. Every call is a function of the time and the robot's own knowledge.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from bodyguards import core
+from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.strategy.frontier_cost import FrontierWeights, next_frontier_costs
+from bodyguards.strategy.holes import fill_unknown_holes
+from bodyguards.strategy.returns import ReturnParams, optimize_return
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """Parameters of the robot strategy.
+
+    Attributes:
+        weights: ``w1``, ``w2`` of ``eq:next-frontier``.
+        risk_range: radius of potential risk zones [m].
+        sample_step: boundary sampling of the zones [m].
+        min_cluster_size: frontier clusters smaller than this are ignored [cells].
+        hole_area: unknown pockets up to this area are obstacles [m^2].
+        switch_margin: ``eq:update_frontier``: take a new frontier only when its cost is lower
+            than the current one's by this much [m].
+        peer_radius: frontiers this close to another robot's target [m] ...
+        peer_penalty: ... cost this much more [m], so that robots spread.
+        meeting_timeout: how long past the planned meeting time a robot waits [s].
+        return_period: how often the return optimisation runs [s].
+    """
+
+    weights: FrontierWeights = field(default_factory=FrontierWeights)
+    risk_range: float = 3.0
+    sample_step: float = 0.4
+    min_cluster_size: int = 3
+    hole_area: float = 0.3
+    switch_margin: float = 2.0
+    peer_radius: float = 4.0
+    peer_penalty: float = 20.0
+    meeting_timeout: float = 30.0
+    return_period: float = 4.0
+
+
+def _points(path: core.Path) -> Tuple[core.Point, ...]:
+    return tuple((float(x), float(y)) for x, y in path.points[1:])
+
+
+def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -> Tuple[core.Point, List[core.Point]]:
+    """Where one ends after ``distance`` [m] along ``start`` -> waypoints, and what remains."""
+    x, y = start
+    rest = list(waypoints)
+    while rest and distance > 0:
+        tx, ty = rest[0]
+        seg = math.hypot(tx - x, ty - y)
+        if seg <= distance:
+            x, y = tx, ty
+            distance -= seg
+            rest.pop(0)
+        else:
+            x += (tx - x) / seg * distance
+            y += (ty - y) / seg * distance
+            distance = 0.0
+    return (x, y), rest
+
+
+def _index(name: str) -> int:
+    """The index in a robot name such as "robot_2" (a large number for anything else)."""
+    tail = name.rsplit("_", 1)[-1]
+    return int(tail) if tail.isdigit() else 1 << 30
+
+
+def _near_cluster(grid: core.GridMap, frontier: core.Frontier, point: core.Point, radius: float) -> bool:
+    """True when ``point`` lies within ``radius`` [m] of a cell of ``frontier``."""
+    centers = grid.centers_of(frontier.cells)
+    return bool((np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1]) <= radius).any())
+
+
+def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
+    """The operator's estimated position, remaining path and the time it reaches its target [s]."""
+    news = robot.operator_news
+    if news is None:
+        return None
+    speed = robot.params.operator_speed
+    position, rest = _walk(news.position, news.plan.waypoints, speed * max(0.0, t - news.time))
+    remaining = sum(math.dist(a, b) for a, b in zip([position, *rest[:-1]], rest))
+    return position, rest, t + remaining / speed
+
+
+class BodyGuardsRobot:
+    """Plans one robot: explore the frontier that helps the operator most, return when it pays."""
+
+    def __init__(self, params: Optional[RobotParams] = None, return_params: Optional[ReturnParams] = None):
+        self.params = params or RobotParams()
+        self.return_params = return_params or ReturnParams()
+
+    # ---- bookkeeping ---------------------------------------------------------------
+    def _note_contact(self, robot: AgentView) -> bool:
+        """Remembers what the operator was given at a new exchange; True if one happened."""
+        mem = robot.memory
+        if mem.get("contact") == robot.last_operator_contact:
+            return False
+        mem["contact"] = robot.last_operator_contact
+        mem["shared_version"] = robot.knowledge.version
+        if robot.last_operator_contact > 0 or robot.operator_news is not None:
+            mem["operator_view"] = robot.knowledge.risk_view()
+            mem["operator_adversaries"] = robot.knowledge.adversary_list()
+        return True
+
+    @staticmethod
+    def _timing(robot: AgentView, kind: str, t0: float) -> None:
+        robot.memory.setdefault("timings", {}).setdefault(kind, []).append((time.perf_counter() - t0) * 1e3)
+
+    # ---- the plan ------------------------------------------------------------------
+    def plan(self, t: float, robot: AgentView) -> Plan:
+        """The robot's next plan at time ``t``."""
+        contacted = self._note_contact(robot)
+        mem = robot.memory
+        plan = robot.plan
+        if plan.mode in ("return", "wait") and not contacted:
+            if plan.waypoints:
+                return plan
+            if t <= mem.get("meeting_time", -math.inf) + self.params.meeting_timeout:
+                return Plan((), "wait", plan.target)
+            if robot.operator_news is not None:
+                mem["stale_news"] = robot.operator_news.time  # nobody came: stop chasing this news
+        explore = self._explore(t, robot)
+        return self._maybe_return(t, robot, explore)
+
+    def _explore(self, t: float, robot: AgentView) -> Plan:
+        p = self.params
+        mem = robot.memory
+        targets = fill_unknown_holes(robot.knowledge.risk_view(), p.hole_area)
+        nav = robot.knowledge.grid
+        estimate = estimate_operator(robot, t)
+        operator_position = estimate[0] if estimate else robot.position
+        costs = next_frontier_costs(targets, robot.position, operator_position, robot.params.goal,
+                                    robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
+                                    p.min_cluster_size, nav_map=nav)
+        given_up: List[core.Point] = mem.setdefault("given_up", [])
+        current = robot.plan
+        if current.mode == "explore" and current.target is not None and math.dist(current.target, robot.position) < 0.5:
+            given_up.append(current.target)  # reached, yet still a frontier: its unknown cells stay unseen
+        # Robots yield only to robots of lower index: with everyone yielding to everyone,
+        # two robots that meet keep swapping frontiers.
+        peers = [plan.target for name, (_, plan) in robot.peer_plans.items()
+                 if plan.target is not None and plan.mode == "explore" and _index(name) < robot.index]
+        best = None
+        best_cost = math.inf
+        current_cost = math.inf
+        for c in costs:
+            if not math.isfinite(c.robot_distance):
+                continue
+            rep = c.frontier.representative
+            if any(math.dist(rep, q) <= 1.0 for q in given_up):
+                continue
+            cost = c.cost if math.isfinite(c.cost) else p.weights.w1 * c.robot_distance + 1e6
+            if math.dist(rep, operator_position) <= p.risk_range + 1.0:
+                # Its potential risk zone reaches the operator and pins it down: clear it first.
+                cost = p.weights.w1 * c.robot_distance
+            if any(math.dist(rep, q) <= p.peer_radius for q in peers):
+                cost += p.peer_penalty
+            if current.target is not None and _near_cluster(targets, c.frontier, current.target, 1.5):
+                current_cost = min(current_cost, cost)
+            if cost < best_cost:
+                best, best_cost = c, cost
+        if best is None:
+            return Plan((), "idle")
+        # eq:update_frontier: keep the current frontier unless the new one is clearly better.
+        if current.mode == "explore" and current.waypoints and current_cost <= best_cost + p.switch_margin:
+            return current
+        path = core.astar(nav, robot.position, best.frontier.representative)
+        if not path.found:
+            return Plan((), "idle")
+        return Plan(_points(path), "explore", best.frontier.representative)
+
+    def _maybe_return(self, t: float, robot: AgentView, explore: Plan) -> Plan:
+        mem = robot.memory
+        news = robot.operator_news
+        if news is None or mem.get("stale_news") == news.time or "operator_view" not in mem:
+            return explore
+        if robot.knowledge.version == mem.get("shared_version"):
+            return explore  # nothing new to tell
+        if t < mem.get("next_return_check", -math.inf) and explore.mode != "idle":
+            return explore
+        mem["next_return_check"] = t + self.params.return_period
+        estimate = estimate_operator(robot, t)
+        assert estimate is not None
+        op_position, op_path, op_arrival = estimate
+        waiting = op_arrival <= t  # the operator is at its temporary goal, waiting for news
+        if (waiting or explore.mode == "idle") and mem.get("checked_version") == robot.knowledge.version:
+            return explore  # already found that this knowledge does not pay a return
+        mem["checked_version"] = robot.knowledge.version
+        t0 = time.perf_counter()
+        decision = optimize_return(
+            t, robot.position, list(explore.waypoints), robot.knowledge.grid, robot.knowledge.risk_view(),
+            robot.knowledge.adversary_list(), op_position, op_path, mem["operator_view"],
+            mem["operator_adversaries"], robot.params.goal, robot.params.robot_speed, robot.params.operator_speed,
+            self.return_params,
+        )
+        self._timing(robot, "return_opt", t0)
+        best = decision.best
+        if best is not None and (decision.should_return or waiting or explore.mode == "idle"):
+            prefix = list(explore.waypoints[: best.robot_index])
+            start = prefix[-1] if prefix else robot.position
+            leg = core.astar(robot.knowledge.grid, start, best.meeting_point)
+            if leg.found:
+                mem["meeting_time"] = best.meeting_time
+                return Plan(tuple(prefix) + _points(leg), "return", best.meeting_point)
+        if waiting and robot.knowledge.version != mem.get("shared_version"):
+            # The operator waits for news that, by the estimate, does not move it yet; it may
+            # still clear its way. Bring it (event-triggered, as a fallback).
+            target = op_path[-1] if op_path else op_position
+            leg = core.astar(robot.knowledge.grid, robot.position, target)
+            if leg.found:
+                mem["meeting_time"] = t + leg.length / robot.params.robot_speed
+                return Plan(_points(leg), "return", target)
+        return explore

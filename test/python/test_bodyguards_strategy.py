@@ -1,0 +1,45 @@
+"""The BodyGuards strategy in the simulator: operator estimate, and whole tiny missions."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from bodyguards import cli
+from bodyguards.sim.knowledge import Knowledge
+from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+from bodyguards.strategy.robot import estimate_operator
+from conftest import ascii_grid
+
+WORLDS = Path(__file__).resolve().parents[2] / "worlds"
+PARAMS = MissionParams(goal=(9.5, 0.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
+                       detection_range=3.0, comm_range=5.0, replan_period=2.0)
+
+
+def _robot_with_news(news):
+    grid = ascii_grid([".........."])
+    return AgentView("robot_0", 0, (0.5, 0.5), Knowledge.unknown_like(grid), PARAMS, operator_news=news)
+
+
+def test_operator_estimate_walks_the_last_plan_at_the_operator_speed():
+    plan = Plan(((2.5, 0.5), (2.5, 4.5)), "move", (2.5, 4.5))
+    robot = _robot_with_news(OperatorNews(time=10.0, position=(0.5, 0.5), plan=plan))
+    position, rest, arrival = estimate_operator(robot, t=16.0)  # 3 m walked
+    assert position == pytest.approx((2.5, 1.5))
+    assert rest == [(2.5, 4.5)]
+    assert arrival == pytest.approx(16.0 + 3.0 / 0.5)
+    position, rest, arrival = estimate_operator(robot, t=100.0)  # long arrived: waiting
+    assert position == pytest.approx((2.5, 4.5)) and rest == [] and arrival == pytest.approx(100.0)
+    assert estimate_operator(_robot_with_news(None), 5.0) is None
+
+
+@pytest.mark.parametrize("world", ["tiny_corridor", "tiny_rooms"])
+def test_bodyguards_escorts_the_operator_safely_on_tiny_worlds(tmp_path, world):
+    assert cli.main(["run", str(WORLDS / f"{world}.yaml"), "--method", "bodyguards", "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["status"] == "reached"
+    assert summary["safety_violations"] == 0
+    assert summary["return_events"] >= 1
+    assert "return_opt" in summary["planning_ms"]
