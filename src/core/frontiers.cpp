@@ -49,6 +49,24 @@ Mask frontierMask(const GridView& grid, bool ignore_border) {
       out[x] = is_free & (below[x] | mid[x] | above[x]);
     }
   }
+  // Candidates that touch unknown only diagonally, through the corner between two
+  // occupied cells, look past a solid (staircase) wall: sight does not pass there (see
+  // LosConfig) and no path may cut that corner, so they are not frontiers.
+  auto unknown = [&](int x, int y) { return grid.contains(x, y) && data[grid.index(x, y)] < 0; };
+  auto occupied = [&](int x, int y) { return !grid.contains(x, y) || data[grid.index(x, y)] >= occ; };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t& m = mask[grid.index(x, y)];
+      if (!m || unknown(x + 1, y) || unknown(x - 1, y) || unknown(x, y + 1) || unknown(x, y - 1)) continue;
+      bool open_corner = false;
+      for (int dy = -1; dy <= 1; dy += 2) {
+        for (int dx = -1; dx <= 1; dx += 2) {
+          if (unknown(x + dx, y + dy) && !(occupied(x + dx, y) && occupied(x, y + dy))) open_corner = true;
+        }
+      }
+      m = open_corner ? 1 : 0;
+    }
+  }
   if (ignore_border) {
     for (int x = 0; x < w; ++x) mask[grid.index(x, 0)] = mask[grid.index(x, h - 1)] = 0;
     for (int y = 0; y < h; ++y) mask[grid.index(0, y)] = mask[grid.index(w - 1, y)] = 0;

@@ -20,11 +20,19 @@ struct DiscTemplate {
   std::vector<int> ray_begin;  // rays of offset k are ray_x/ray_y[ray_begin[k] .. ray_begin[k+1])
   std::vector<int> ray_x;
   std::vector<int> ray_y;
+  // Exact corner crossings of offset k: cell pairs corner_*[corner_begin[k] .. corner_begin[k+1])
+  std::vector<int> corner_begin;
+  std::vector<int> corner_x;  // (x, y) and (x2, y2) of each pair
+  std::vector<int> corner_y;
+  std::vector<int> corner_x2;
+  std::vector<int> corner_y2;
 };
 
 /// Cells crossed by the segment between the centres of (0,0) and (dx,dy), exclusive of both.
-/// Exact grid traversal in integer arithmetic; an exact corner crossing steps diagonally.
-void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y) {
+/// Exact grid traversal in integer arithmetic. An exact corner crossing steps diagonally and
+/// records the two cells beside the corner in @p t's corner arrays: sight passes a corner
+/// unless both are occupied (a solid diagonal wall drawn as a staircase).
+void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y, DiscTemplate& t) {
   const int ax = std::abs(dx);
   const int ay = std::abs(dy);
   const int sx = dx > 0 ? 1 : -1;
@@ -39,6 +47,12 @@ void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y) 
     const long long ty = static_cast<long long>(2 * ky - 1) * ax;
     const bool step_x = kx <= ax && (ky > ay || tx <= ty);
     const bool step_y = ky <= ay && (kx > ax || ty <= tx);
+    if (step_x && step_y) {
+      t.corner_x.push_back(x + sx);
+      t.corner_y.push_back(y);
+      t.corner_x2.push_back(x);
+      t.corner_y2.push_back(y + sy);
+    }
     if (step_x) {
       x += sx;
       ++kx;
@@ -64,10 +78,12 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells) {
       t->dx.push_back(dx);
       t->dy.push_back(dy);
       t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
-      traceRay(dx, dy, t->ray_x, t->ray_y);
+      t->corner_begin.push_back(static_cast<int>(t->corner_x.size()));
+      traceRay(dx, dy, t->ray_x, t->ray_y, *t);
     }
   }
   t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
+  t->corner_begin.push_back(static_cast<int>(t->corner_x.size()));
   return t;
 }
 
@@ -134,6 +150,10 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
         visible = false;
         break;
       }
+    }
+    for (int c = t->corner_begin[k]; visible && c < t->corner_begin[k + 1]; ++c) {
+      visible = !(data[grid.index(center.x + t->corner_x[c], center.y + t->corner_y[c])] >= occ &&
+                  data[grid.index(center.x + t->corner_x2[c], center.y + t->corner_y2[c])] >= occ);
     }
     if (visible) out[target] = 1;
   }

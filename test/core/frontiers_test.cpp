@@ -100,3 +100,17 @@ TEST(Grid, RejectsBadGeometry) {
   EXPECT_EQ(g.cellAt({-0.9, 2.6}), (Cell{0, 1}));
   EXPECT_DOUBLE_EQ(g.center({1, 0}).x, -0.25);
 }
+
+TEST(Frontiers, UnknownBehindAStaircaseWallCornerIsNoFrontier) {
+  // (1, 1) touches unknown (2, 2) only through the corner between occupied (2, 1) and (1, 2).
+  const AsciiGrid g({
+      "....",
+      "..#.",
+      ".#?.",
+      "....",
+  });
+  const Mask m = frontierMask(g.view());
+  EXPECT_FALSE(m[g.view().index(1, 1)]);
+  EXPECT_TRUE(m[g.view().index(3, 2)]);   // 4-adjacent
+  EXPECT_TRUE(m[g.view().index(3, 3)]);   // diagonal through an open corner: (3, 2) is free
+}

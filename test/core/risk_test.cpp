@@ -116,10 +116,10 @@ TEST(SafeMap, ComputesZonesRiskAndTheSafeGridTogether) {
 }
 
 TEST(PotentialRiskZones, SmallFrontierClustersCanBeIgnored) {
-  // One unseen wall corner leaves a single frontier cell at (3, 1).
+  // One unseen wall cell at (3, 1) leaves a frontier cluster of three cells in row 2.
   const AsciiGrid g({
       "#####?",
-      "#....#",
+      "###?##",
       "#....#",
       "#....#",
       "######",
@@ -127,8 +127,9 @@ TEST(PotentialRiskZones, SmallFrontierClustersCanBeIgnored) {
   RiskZoneConfig cfg;
   cfg.risk_range = 2.0;
   cfg.sample_step = 1.0;
+  cfg.ignore_border = false;
   EXPECT_GT(countSet(potentialRiskZones(g.view(), cfg)), 0);
-  cfg.min_cluster_size = 2;
+  cfg.min_cluster_size = 4;
   EXPECT_EQ(countSet(potentialRiskZones(g.view(), cfg)), 0);
   cfg.min_cluster_size = 0;
   EXPECT_THROW(cfg.validate(), CoreError);

@@ -80,7 +80,8 @@ TEST(Reveal, SeesRoomButNotNextRoom) {
   EXPECT_TRUE(m[v.index(1, 1)]);
   EXPECT_TRUE(m[v.index(4, 2)]);
   EXPECT_FALSE(m[v.index(6, 2)]);
-  EXPECT_TRUE(m[v.index(0, 0)]);  // corner of the room's own walls
+  EXPECT_TRUE(m[v.index(0, 2)]);   // the room's own wall
+  EXPECT_FALSE(m[v.index(0, 0)]);  // the cell where two walls meet hides behind both
 }
 
 TEST(Scan, RangesReachTheFirstOccupiedCell) {
@@ -108,4 +109,26 @@ TEST(Scan, PoseOutsideTheGridThrows) {
   const AsciiGrid g({"..."});
   EXPECT_THROW(scan(g.view(), -1.0, 0.5, {0.0}), CoreError);
   EXPECT_THROW(scan(g.view(), NAN, 0.5, {0.0}), CoreError);
+}
+
+TEST(LosDisc, AStaircaseWallBlocksSightAtItsCorners) {
+  const AsciiGrid g({
+      "....",
+      ".#..",
+      "..#.",
+      "....",
+  });
+  LosConfig cfg;
+  cfg.radius = 5.0;
+  const GridView v = g.view();
+  // From (1, 2) to (2, 1) the segment passes exactly between wall cells (1, 1) and (2, 2).
+  const Mask blocked = losDisc(v, {1, 2}, cfg);
+  EXPECT_FALSE(blocked[v.index(2, 1)]);   // behind the corner between (1, 1) and (2, 2)
+  const AsciiGrid open_g({
+      "....",
+      ".#..",
+      "....",
+      "....",
+  });
+  EXPECT_TRUE(losDisc(open_g.view(), {1, 2}, cfg)[open_g.view().index(2, 1)]);  // one side free
 }

@@ -27,7 +27,8 @@ struct Frontier {
   int size() const { return static_cast<int>(cells.size()); }
 };
 
-/// @brief Marks frontier cells: known-free cells 8-adjacent to an unknown cell.
+/// @brief Marks frontier cells: known-free cells 8-adjacent to an unknown cell, except where
+/// the unknown cell is only diagonal and both cells between are occupied (a wall corner).
 /// @return one byte per cell, 1 for a frontier cell
 Mask frontierMask(const GridView& grid, bool ignore_border = false);
 

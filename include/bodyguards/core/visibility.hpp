@@ -13,7 +13,9 @@ namespace bodyguards {
 /// A cell c is in the disc around p when |c - p| <= radius (cell centres) and the
 /// straight segment between the two centres passes through no occupied cell other than c
 /// itself. Unknown cells never block sight: for risk that is the conservative choice.
-/// Where the segment passes exactly through a cell corner it slips between the two cells.
+/// Where the segment passes exactly through a cell corner it slips between the two cells
+/// beside it, unless both are occupied: a solid diagonal wall, drawn as a staircase of
+/// cells, blocks sight.
 struct LosConfig {
   double radius = 3.0;  ///< [m], > 0
   void validate() const;

@@ -21,21 +21,24 @@ from bodyguards.strategy.operator import OperatorParams, operator_step
 
 
 def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
-    return tuple((float(x), float(y)) for x, y in path.points[1:])
+    # From the start cell's centre: the leg from the exact position to the next cell centre
+    # was never checked and may clip a corner; the centre of one's own cell is on the way.
+    return tuple((float(x), float(y)) for x, y in path.points)
 
 
 def _nearest_frontier(grid: core.GridMap, targets: core.GridMap, position: core.Point, min_size: int, rank: int,
                       given_up: List[core.Point], near: float = 15.0) -> Optional[core.Path]:
     """A* on ``grid`` to the ``rank``-th nearest reachable frontier of ``targets`` (clamped).
 
-    Robots spread by their index ``rank``. Frontiers whose representative lies within 1 m of
+    Robots spread by their index ``rank``. Frontiers whose representative lies in or next to the cell of
     a point in ``given_up`` are skipped. The distance field first stops at ``near`` metres;
     only when fewer than ``rank + 1`` frontiers lie that close does it cover the whole map.
     """
     fronts = core.frontiers(targets, min_cluster_size=min_size)
     if fronts and given_up:
         reps = np.array([f.representative for f in fronts])
-        close = np.linalg.norm(reps[:, None, :] - np.asarray(given_up)[None, :, :], axis=2).min(axis=1) <= 1.0
+        gap = np.linalg.norm(reps[:, None, :] - np.asarray(given_up)[None, :, :], axis=2).min(axis=1)
+        close = gap <= 1.5 * grid.resolution  # the same cell or the next one
         fronts = [f for f, skip in zip(fronts, close) if not skip]
     if not fronts:
         return None

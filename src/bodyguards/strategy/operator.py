@@ -51,7 +51,7 @@ class OperatorPlan:
     """The operator's decision.
 
     Attributes:
-        path: waypoints after the current position [m]; empty = stay (wait).
+        path: waypoints from the centre of the current cell [m]; empty = stay (wait).
         target: the temporary goal ``p_g-hat``, or ``p_G`` itself [m].
         estimate: estimated remaining distance to ``p_G`` via the target [m] (inf if none).
         to_goal: True when the path ends at ``p_G``.
@@ -115,9 +115,11 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
         return OperatorPlan((), position, math.inf, False)
     if params.simplify and len(path.cells) > 2:
         points, _ = core.simplify_path(safe, path.cells)
-        waypoints = tuple((float(x), float(y)) for x, y in points[1:])
+        waypoints = tuple((float(x), float(y)) for x, y in points)
     else:
-        waypoints = tuple((float(x), float(y)) for x, y in path.points[1:])
+        waypoints = tuple((float(x), float(y)) for x, y in path.points)
+    # The path starts at the centre of the operator's cell: only legs between checked points
+    # are walked (the leg from the exact position into the next cell might clip a corner).
     return OperatorPlan(waypoints, target, estimate, to_goal)
 
 

@@ -53,7 +53,9 @@ class RobotParams:
 
 
 def _points(path: core.Path) -> Tuple[core.Point, ...]:
-    return tuple((float(x), float(y)) for x, y in path.points[1:])
+    # From the start cell's centre: the leg from the exact position to the next cell centre
+    # was never checked and may clip a corner; the centre of one's own cell is on the way.
+    return tuple((float(x), float(y)) for x, y in path.points)
 
 
 def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -> Tuple[core.Point, List[core.Point]]:
@@ -162,7 +164,7 @@ class BodyGuardsRobot:
             if not math.isfinite(c.robot_distance):
                 continue
             rep = c.frontier.representative
-            if any(math.dist(rep, q) <= 1.0 for q in given_up):
+            if any(math.dist(rep, q) <= 1.5 * nav.resolution for q in given_up):  # same or next cell
                 continue
             cost = c.cost if math.isfinite(c.cost) else p.weights.w1 * c.robot_distance + 1e6
             if math.dist(rep, operator_position) <= p.risk_range + 1.0:
