@@ -20,52 +20,57 @@ void FrontierConfig::validate() const {
 }
 
 Mask frontierMask(const GridView& grid, bool ignore_border) {
-  // Separable 3x3 dilation of the unknown mask, then AND with free: branch-free passes
-  // over rows that the compiler vectorises.
+  // Branch-free passes over a padded unknown mask, which the compiler vectorises: a free
+  // cell is marked 1 when an unknown cell is beside it, 2 when one is only at a corner.
   const int w = grid.width();
   const int h = grid.height();
+  const int pw = w + 2;
   const std::int8_t* data = grid.data();
   const int occ = grid.occupiedThreshold();
-  std::vector<std::uint8_t> across(grid.size());  // unknown in the cell or a row neighbour
+  std::vector<std::uint8_t> unknown_pad(static_cast<std::size_t>(pw) * (h + 2), 0);
   for (int y = 0; y < h; ++y) {
     const std::int8_t* row = data + static_cast<std::size_t>(y) * w;
-    std::uint8_t* out = across.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const std::uint8_t here = row[x] < 0;
-      const std::uint8_t left = x > 0 && row[x - 1] < 0;
-      const std::uint8_t right = x + 1 < w && row[x + 1] < 0;
-      out[x] = here | left | right;
-    }
+    std::uint8_t* u = unknown_pad.data() + static_cast<std::size_t>(y + 1) * pw + 1;
+    for (int x = 0; x < w; ++x) u[x] = row[x] < 0;
+  }
+  std::vector<std::uint8_t> across(unknown_pad.size(), 0);  // unknown in the cell or beside it in its row
+  for (std::size_t i = 1; i + 1 < across.size(); ++i) {
+    across[i] = unknown_pad[i - 1] | unknown_pad[i] | unknown_pad[i + 1];
   }
   Mask mask(grid.size(), 0);
   for (int y = 0; y < h; ++y) {
     const std::int8_t* row = data + static_cast<std::size_t>(y) * w;
-    const std::uint8_t* mid = across.data() + static_cast<std::size_t>(y) * w;
-    const std::uint8_t* below = y > 0 ? mid - w : mid;
-    const std::uint8_t* above = y + 1 < h ? mid + w : mid;
+    const std::size_t p = static_cast<std::size_t>(y + 1) * pw + 1;
+    const std::uint8_t* u = unknown_pad.data() + p;
+    const std::uint8_t* u_below = u - pw;
+    const std::uint8_t* u_above = u + pw;
+    const std::uint8_t* a = across.data() + p;
+    const std::uint8_t* a_below = a - pw;
+    const std::uint8_t* a_above = a + pw;
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      const std::uint8_t is_free = row[x] >= 0 && row[x] < occ;
-      out[x] = is_free & (below[x] | mid[x] | above[x]);
+      const std::uint8_t is_free = (row[x] >= 0) & (row[x] < occ);
+      const std::uint8_t side = u[x - 1] | u[x + 1] | u_below[x] | u_above[x];
+      const std::uint8_t any = a_below[x] | a[x] | a_above[x];
+      out[x] = static_cast<std::uint8_t>((is_free & any) * (2 - side));
     }
   }
-  // Candidates that touch unknown only diagonally, through the corner between two
-  // occupied cells, look past a solid (staircase) wall: sight does not pass there (see
-  // LosConfig) and no path may cut that corner, so they are not frontiers.
+  // Cells that touch unknown only diagonally, through the corner between two occupied
+  // cells, look past a solid (staircase) wall: sight does not pass there (see LosConfig)
+  // and no path may cut that corner, so they are not frontiers.
   auto unknown = [&](int x, int y) { return grid.contains(x, y) && data[grid.index(x, y)] < 0; };
   auto occupied = [&](int x, int y) { return !grid.contains(x, y) || data[grid.index(x, y)] >= occ; };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      std::uint8_t& m = mask[grid.index(x, y)];
-      if (!m || unknown(x + 1, y) || unknown(x - 1, y) || unknown(x, y + 1) || unknown(x, y - 1)) continue;
-      bool open_corner = false;
-      for (int dy = -1; dy <= 1; dy += 2) {
-        for (int dx = -1; dx <= 1; dx += 2) {
-          if (unknown(x + dx, y + dy) && !(occupied(x + dx, y) && occupied(x, y + dy))) open_corner = true;
-        }
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (mask[i] != 2) continue;
+    const Cell c = grid.cell(i);
+    bool open_corner = false;
+    for (int dy = -1; dy <= 1; dy += 2) {
+      for (int dx = -1; dx <= 1; dx += 2) {
+        open_corner = open_corner || (unknown(c.x + dx, c.y + dy) &&
+                                      !(occupied(c.x + dx, c.y) && occupied(c.x, c.y + dy)));
       }
-      m = open_corner ? 1 : 0;
     }
+    mask[i] = open_corner ? 1 : 0;
   }
   if (ignore_border) {
     for (int x = 0; x < w; ++x) mask[grid.index(x, 0)] = mask[grid.index(x, h - 1)] = 0;
