@@ -88,6 +88,13 @@ def _near_cluster(grid: core.GridMap, frontier: core.Frontier, point: core.Point
     return bool((np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1]) <= radius).any())
 
 
+def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> core.Point:
+    """The centre of ``frontier``'s cell nearest to ``point`` [m]."""
+    centers = grid.centers_of(frontier.cells)
+    k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
+    return float(centers[k, 0]), float(centers[k, 1])
+
+
 def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
     """The operator's estimated position, remaining path and the time it reaches its target [s]."""
     news = robot.operator_news
@@ -160,6 +167,7 @@ class BodyGuardsRobot:
         best = None
         best_cost = math.inf
         current_cost = math.inf
+        pinned = {}
         for c in costs:
             if not math.isfinite(c.robot_distance):
                 continue
@@ -167,9 +175,12 @@ class BodyGuardsRobot:
             if any(math.dist(rep, q) <= 1.5 * nav.resolution for q in given_up):  # same or next cell
                 continue
             cost = c.cost if math.isfinite(c.cost) else p.weights.w1 * c.robot_distance + 1e6
-            if math.dist(rep, operator_position) <= p.risk_range + 1.0:
-                # Its potential risk zone reaches the operator and pins it down: clear it first.
+            near = _nearest_cell(targets, c.frontier, operator_position)
+            if math.dist(near, operator_position) <= p.risk_range + 1.0:
+                # Its potential risk zone reaches the operator and pins it down: clear the
+                # part next to the operator first.
                 cost = p.weights.w1 * c.robot_distance
+                pinned[id(c)] = near
             if any(math.dist(rep, q) <= p.peer_radius for q in peers):
                 cost += p.peer_penalty
             if current.target is not None and _near_cluster(targets, c.frontier, current.target, 1.5):
@@ -181,10 +192,14 @@ class BodyGuardsRobot:
         # eq:update_frontier: keep the current frontier unless the new one is clearly better.
         if current.mode == "explore" and current.waypoints and current_cost <= best_cost + p.switch_margin:
             return current
-        path = core.astar(nav, robot.position, best.frontier.representative)
+        goal = pinned.get(id(best), best.frontier.representative)
+        path = core.astar(nav, robot.position, goal)
+        if not path.found:
+            path = core.astar(nav, robot.position, best.frontier.representative)
+            goal = best.frontier.representative
         if not path.found:
             return Plan((), "idle")
-        return Plan(_points(path), "explore", best.frontier.representative)
+        return Plan(_points(path), "explore", goal)
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan) -> Plan:
         mem = robot.memory
