@@ -51,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = commands.add_parser("run", help="run one mission in the embedded simulator")
     run.add_argument("mission", help="mission YAML file")
-    run.add_argument("--method", default="reference", choices=sorted(_methods()))
+    run.add_argument("--method", default="bodyguards", choices=sorted(_methods()))
     run.add_argument("--robots", type=_positive_int, default=None, help="overrides the mission's count")
     run.add_argument("--seed", type=int, default=0)
     run.add_argument("--out", default="results", help="output folder (summary.json)")

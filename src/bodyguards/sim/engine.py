@@ -78,7 +78,7 @@ class Simulation:
         self.safety = SafetyMonitor(truth, self.adversaries)
         self.t = 0.0
         self.events: List[Event] = []
-        self.timings: Dict[str, List[float]] = {"robot_cycle": [], "operator_cycle": []}
+        self.timings: Dict[str, List[float]] = {"robot_cycle": [], "operator": []}
         self.find_time: Optional[float] = None
         self.reach_time: Optional[float] = None
         self.status: Optional[str] = None
@@ -192,7 +192,7 @@ class Simulation:
     def _plan(self, agent: Agent, robot: bool) -> None:
         t0 = time.perf_counter()
         plan = (self.strategy.plan_robot if robot else self.strategy.plan_operator)(self.t, agent.view)
-        self.timings["robot_cycle" if robot else "operator_cycle"].append((time.perf_counter() - t0) * 1e3)
+        self.timings["robot_cycle" if robot else "operator"].append((time.perf_counter() - t0) * 1e3)
         for kind, samples in agent.view.memory.pop("timings", {}).items():
             self.timings.setdefault(kind, []).extend(samples)
         agent.view.plan = plan
