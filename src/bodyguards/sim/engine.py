@@ -52,6 +52,7 @@ class SimConfig:
     exchange_period: float = 2.0    # [s] between repeated exchanges of agents still in contact
     time_limit: float = 3600.0      # [s]
     history_period: float = 5.0     # [s] between samples of the explored-area timeline
+    event_gap: float = 10.0         # [s] out of contact this long before a new contact is a new event
 
 
 class Simulation:
@@ -84,6 +85,7 @@ class Simulation:
         self.status: Optional[str] = None
         self._last_exchange: Dict[Tuple[str, str], float] = {}
         self._in_contact: Dict[Tuple[str, str], bool] = {}
+        self._last_contact: Dict[Tuple[str, str], float] = {}
         self.operator = Agent(AgentView("operator", -1, start, Knowledge.unknown_like(truth), params),
                               params.operator_speed)
         self.robots = [
@@ -127,11 +129,14 @@ class Simulation:
         self._in_contact[key] = contact
         if not contact:
             return
+        # Radios flicker at the edge of range: a contact is a new event only after a real gap.
+        new_event = self.t - self._last_contact.get(key, -math.inf) > self.config.event_gap
+        self._last_contact[key] = self.t
         if was and self.t - self._last_exchange.get(key, -math.inf) < self.config.exchange_period:
             return
         self._last_exchange[key] = self.t
         operator_involved = b is self.operator
-        if not was:
+        if new_event:
             kind = "return" if operator_involved else "meeting"
             self.events.append(Event(self.t, kind, key, a.view.position))
         if operator_involved:
