@@ -1,0 +1,57 @@
+"""Ring meetings: topology, eq:meeting-point and the tailing plans of eq:tailing-plan."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from bodyguards.strategy.ring import is_predecessor, meeting_point, plan_ring_meeting, ring_neighbours
+from conftest import ascii_grid
+
+HALL = ascii_grid(["#" * 22, "#" + "." * 20 + "#", "#" * 22])
+
+
+@pytest.mark.parametrize(
+    ("index", "robots", "expected"),
+    [(0, 1, ()), (0, 2, (1,)), (1, 2, (0,)), (0, 3, (1, 2)), (1, 3, (0, 2)), (2, 4, (1, 3)), (3, 4, (0, 2))],
+)
+def test_ring_neighbours_are_predecessor_and_successor(index, robots, expected):
+    assert ring_neighbours(index, robots) == expected
+
+
+def test_predecessor_order_and_bad_index():
+    assert is_predecessor(0, 1, 3) and is_predecessor(2, 0, 3) and not is_predecessor(1, 0, 3)
+    assert is_predecessor(0, 1, 2) and not is_predecessor(1, 0, 2)
+    with pytest.raises(ValueError, match="index"):
+        ring_neighbours(3, 3)
+
+
+def test_meeting_point_is_where_the_later_arrival_is_earliest():
+    path = [(float(k), 0.0) for k in range(11)]
+    # i walks from x=0 at 1 m/s starting at t=0; j from x=10 at 1 m/s starting at t=4.
+    best = meeting_point(path, lambda k: float(k), lambda k: 4.0 + (10 - k))
+    assert best.point == (7.0, 0.0)
+    assert best.time == pytest.approx(7.0) and best.arrival_i == 7.0 and best.arrival_j == 7.0
+    assert meeting_point(path, lambda k: math.inf, lambda k: 0.0) is None
+
+
+def test_ring_plan_meets_between_the_frontiers_and_tails_pass_them():
+    plan = plan_ring_meeting(0.0, HALL, (10.5, 1.5), (10.5, 1.5), (2.5, 1.5), (18.5, 1.5), speed=1.0,
+                             delay_j=4.0)
+    assert plan is not None
+    m = plan.meeting
+    # i reaches its frontier at t=8, j at t=12: they meet 2 m to j's side of the middle.
+    assert m.point == pytest.approx((12.5, 1.5))
+    assert m.time == pytest.approx(18.0)
+    assert (2.5, 1.5) in plan.tail_i and plan.tail_i[-1] == pytest.approx(m.point)
+    assert (18.5, 1.5) in plan.tail_j and plan.tail_j[-1] == pytest.approx(m.point)
+    assert plan_ring_meeting(0.0, HALL, (10.5, 1.5), (10.5, 1.5), (2.5, 1.5), (18.5, 1.5), speed=1.0) \
+        .meeting.point == pytest.approx((10.5, 1.5))
+
+
+def test_unreachable_frontier_gives_no_plan_and_speed_is_checked():
+    walled = ascii_grid(["#####", "#.#.#", "#####"])
+    assert plan_ring_meeting(0.0, walled, (1.5, 1.5), (1.5, 1.5), (1.5, 1.5), (3.5, 1.5), 1.0) is None
+    with pytest.raises(ValueError, match="speed"):
+        plan_ring_meeting(0.0, HALL, (1.5, 1.5), (1.5, 1.5), (2.5, 1.5), (3.5, 1.5), 0.0)
