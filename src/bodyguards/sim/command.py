@@ -14,8 +14,14 @@ from bodyguards.sim.metrics import summary
 from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
+from bodyguards.strategy.robot import RobotParams
 
-METHODS: Dict[str, Callable[[], object]] = {"bodyguards": BodyGuardsStrategy, "reference": ReferenceStrategy}
+METHODS: Dict[str, Callable[[], object]] = {
+    "bodyguards": BodyGuardsStrategy,
+    # Ring meetings on (subsubsec:ring): implemented, not yet tuned to pay off.
+    "bodyguards-ring": lambda: BodyGuardsStrategy(robot=RobotParams(ring=True)),
+    "reference": ReferenceStrategy,
+}
 
 
 def _load(path: str):

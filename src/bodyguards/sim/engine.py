@@ -13,7 +13,7 @@ from bodyguards import core
 from bodyguards.sim import comm
 from bodyguards.sim.knowledge import Knowledge
 from bodyguards.sim.safety import SafetyMonitor
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
+from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
 
 GOAL_TOLERANCE = 0.5  # [m] the operator has reached p_G within this distance
 
@@ -129,6 +129,8 @@ class Simulation:
         self._in_contact[key] = contact
         if not contact:
             return
+        a.view.contacts.add(b.view.name)
+        b.view.contacts.add(a.view.name)
         # Radios flicker at the edge of range: a contact is a new event only after a real gap.
         new_event = self.t - self._last_contact.get(key, -math.inf) > self.config.event_gap
         self._last_contact[key] = self.t
@@ -156,9 +158,13 @@ class Simulation:
             a.view.last_operator_contact = b.view.last_operator_contact = contact_time
             for me, other in ((a, b), (b, a)):
                 me.view.peer_plans[other.view.name] = (self.t, other.view.plan)
+                me.view.peers[other.view.name] = PeerNews(self.t, other.view.position, other.view.plan,
+                                                           dict(other.view.appointments))
                 for name, (when, plan) in other.view.peer_plans.items():
                     if name != me.view.name and when > me.view.peer_plans.get(name, (-math.inf, None))[0]:
                         me.view.peer_plans[name] = (when, plan)
+            if new_event:
+                a.next_plan = b.next_plan = self.t  # a meeting: both plan now, from the same knowledge
 
     # ---- motion --------------------------------------------------------------------
     def _move(self, agent: Agent, dt: float) -> None:
@@ -212,6 +218,8 @@ class Simulation:
     def step(self) -> None:
         """Advances the mission by one step."""
         dt = self.config.dt
+        for agent in [self.operator, *self.robots]:
+            agent.view.contacts = set()
         for r in self.robots:
             self._sense(r)
         for r in self.robots:

@@ -50,6 +50,7 @@ def build_simulation(mission, strategy: Strategy, seed: int = 0, robots: Optiona
         detection_range=mission.detection_range,
         comm_range=comm_range if comm_range is not None else mission.comm_range,
         replan_period=mission.replan_period,
+        robots=n,
     )
     adversaries = [core.Adversary(_jitter(truth, tuple(a.position), rng, JITTER_M), a.risk_range)
                    for a in mission.adversaries]

@@ -7,7 +7,7 @@ the time as an argument, and never sleep or read clocks.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, Optional, Protocol, Tuple
+from typing import Dict, Optional, Protocol, Set, Tuple
 
 from bodyguards import core
 from bodyguards.sim.knowledge import Knowledge
@@ -40,6 +40,16 @@ class OperatorNews:
 
 
 @dataclass(frozen=True)
+class PeerNews:
+    """What a robot last heard from another robot."""
+
+    time: float
+    position: core.Point
+    plan: Plan
+    appointments: Dict[str, Tuple[core.Point, float]]
+
+
+@dataclass(frozen=True)
 class MissionParams:
     """The mission's speeds and ranges, known to every agent."""
 
@@ -51,6 +61,7 @@ class MissionParams:
     detection_range: float
     comm_range: float
     replan_period: float
+    robots: int = 1
 
 
 @dataclass
@@ -67,6 +78,10 @@ class AgentView:
         operator_news: a robot's latest news of the operator (None before any).
         last_operator_contact: time of the robot's last exchange with the operator [s].
         peer_plans: the latest plan heard from each other robot, with its time, by name.
+        peers: the latest news of each other robot (position, plan, appointments), by name.
+        contacts: the agents in contact right now.
+        appointments: a robot's planned meetings: peer name -> (point [m], time [s]); the
+            strategy keeps it, the simulator passes it on in exchanges.
         memory: free storage for the strategy, kept between calls. A strategy may leave
             ``memory["timings"] = {kind: [ms, ...]}``; the simulator collects and clears it.
     """
@@ -80,6 +95,9 @@ class AgentView:
     operator_news: Optional[OperatorNews] = None
     last_operator_contact: float = 0.0
     peer_plans: Dict[str, Tuple[float, Plan]] = field(default_factory=dict)
+    peers: Dict[str, PeerNews] = field(default_factory=dict)
+    contacts: Set[str] = field(default_factory=set)
+    appointments: Dict[str, Tuple[core.Point, float]] = field(default_factory=dict)
     memory: dict = field(default_factory=dict)
 
 

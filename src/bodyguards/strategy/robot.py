@@ -20,6 +20,7 @@ from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.returns import ReturnParams, optimize_return
+from bodyguards.strategy.ring_robot import can_make, keep_appointments, ring_meeting
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,8 @@ class RobotParams:
         peer_penalty: ... cost this much more [m], so that robots spread.
         meeting_timeout: how long past the planned meeting time a robot waits [s].
         return_period: how often the return optimisation runs [s].
+        ring: plan ring meetings with the two ring neighbours (``subsubsec:ring``). Off by
+            default for now: as tuned, waiting for appointments slows missions down.
     """
 
     weights: FrontierWeights = field(default_factory=FrontierWeights)
@@ -50,6 +53,7 @@ class RobotParams:
     peer_penalty: float = 20.0
     meeting_timeout: float = 30.0
     return_period: float = 4.0
+    ring: bool = False
 
 
 def _points(path: core.Path) -> Tuple[core.Point, ...]:
@@ -74,6 +78,10 @@ def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -
             y += (ty - y) / seg * distance
             distance = 0.0
     return (x, y), rest
+
+
+def _appointment_points(robot: AgentView) -> List[core.Point]:
+    return [point for point, _ in robot.appointments.values()]
 
 
 def _index(name: str) -> int:
@@ -136,15 +144,45 @@ class BodyGuardsRobot:
         contacted = self._note_contact(robot)
         mem = robot.memory
         plan = robot.plan
-        if plan.mode in ("return", "wait") and not contacted:
+        if plan.mode in ("return", "wait") and not contacted and plan.target not in _appointment_points(robot):
             if plan.waypoints:
                 return plan
             if t <= mem.get("meeting_time", -math.inf) + self.params.meeting_timeout:
                 return Plan((), "wait", plan.target)
             if robot.operator_news is not None:
                 mem["stale_news"] = robot.operator_news.time  # nobody came: stop chasing this news
+        if self.params.ring and robot.params.robots >= 2:
+            t0 = time.perf_counter()
+            tail = ring_meeting(t, robot, robot.params.robots, self._choose)
+            if tail is not None:
+                self._timing(robot, "meeting", t0)
+                return self._maybe_return(t, robot, tail)
+            if plan.mode == "ring" and plan.waypoints:
+                return self._maybe_return(t, robot, plan)
+            going = keep_appointments(t, robot, self.params.meeting_timeout)
+            if going is not None:
+                return going
         explore = self._explore(t, robot)
+        if self.params.ring and explore.target is not None and not can_make(robot, t, explore.target):
+            going = keep_appointments(t, robot, self.params.meeting_timeout)
+            if going is not None:
+                return going
         return self._maybe_return(t, robot, explore)
+
+    def _choose(self, robot: AgentView, start: core.Point, avoid: List[core.Point]) -> Optional[core.Point]:
+        """``eq:next-frontier`` for a robot setting off from ``start``, away from ``avoid``."""
+        p = self.params
+        targets = fill_unknown_holes(robot.knowledge.risk_view(), p.hole_area)
+        estimate = estimate_operator(robot, robot.operator_news.time if robot.operator_news else 0.0)
+        operator_position = estimate[0] if estimate else start
+        costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
+                                    robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
+                                    p.min_cluster_size, nav_map=robot.knowledge.grid)
+        for c in costs:
+            rep = c.frontier.representative
+            if math.isfinite(c.robot_distance) and all(math.dist(rep, q) > p.peer_radius for q in avoid):
+                return rep
+        return None
 
     def _explore(self, t: float, robot: AgentView) -> Plan:
         p = self.params

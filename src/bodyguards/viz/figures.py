@@ -17,7 +17,7 @@ from bodyguards import core
 from bodyguards.sim.engine import Simulation
 
 ROBOT_COLORS = ["tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
-MODE_LEVELS = {"explore": 2, "return": 1, "idle": 0}
+MODE_LEVELS = {"explore": 2, "ring": 2, "return": 1, "wait": 0, "idle": 0}
 
 
 def _extent(grid: core.GridMap) -> List[float]:

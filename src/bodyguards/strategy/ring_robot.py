@@ -1,0 +1,116 @@
+"""A robot's side of the ring protocol: planned meetings with its two ring neighbours.
+
+When a robot is in contact with a ring neighbour whose appointment is due (or who has none
+with it yet), both plan the same next meeting from the same merged knowledge: one frontier
+each by ``eq:next-frontier`` (robot ``i`` first, from the place of its other appointment,
+then ``j`` avoiding ``i``'s), and the meeting point of ``eq:meeting-point`` on the path
+between them; each then follows its tailing plan (``eq:tailing-plan``). A robot waits at a
+meeting point until the planned time plus a timeout; a neighbour that does not come is given
+up on for that meeting, and the ring carries on.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, List, Optional, Tuple
+
+from bodyguards import core
+from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.strategy.ring import is_predecessor, plan_ring_meeting, ring_neighbours
+
+Chooser = Callable[[AgentView, core.Point, List[core.Point]], Optional[core.Point]]
+
+DUE_SLACK = 20.0  # [s] an appointment this close counts as the meeting when both are in contact
+RECENT = 2.5  # [s] news this fresh means the two are meeting now
+
+
+def _leg_time(robot: AgentView, start: core.Point, goal: core.Point) -> float:
+    path = core.astar(robot.knowledge.grid, start, goal)
+    return path.length / robot.params.robot_speed if path.found else math.inf
+
+
+def _start_of(appointments: dict, exclude: str, position: core.Point, t: float) -> Tuple[core.Point, float]:
+    """Where and when a robot is free to explore: after its other upcoming appointment."""
+    others = [(when, point) for peer, (point, when) in appointments.items() if peer != exclude and when > t]
+    if not others:
+        return position, t
+    when, point = min(others)
+    return point, when
+
+
+def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Optional[Plan]:
+    """A new tailing plan if a planned meeting with a ring neighbour takes place now.
+
+    Args:
+        t: now [s].
+        robot: the robot's view; its ``appointments`` are updated.
+        robots: robots in the team.
+        choose: picks a frontier for a robot setting off from a point, avoiding a list of
+            points (others' frontiers); None if none.
+    """
+    me = robot.index
+    for j in ring_neighbours(me, robots):
+        name = f"robot_{j}"
+        peer = robot.peers.get(name)
+        if name not in robot.contacts or peer is None or t - peer.time > RECENT:
+            continue
+        appointment = robot.appointments.get(name)
+        if appointment is not None and appointment[1] > t + DUE_SLACK:
+            continue  # already planned at this contact, or not yet due
+        first, second = (robot, peer) if is_predecessor(me, j, robots) else (peer, robot)
+        first_name = robot.name if first is robot else name
+        second_name = name if first is robot else robot.name
+        first_apps = robot.appointments if first is robot else peer.appointments
+        second_apps = peer.appointments if first is robot else robot.appointments
+        start_1, free_1 = _start_of(first_apps, second_name, first.position, t)
+        start_2, free_2 = _start_of(second_apps, first_name, second.position, t)
+        f1 = choose(robot, start_1, [])
+        f2 = choose(robot, start_2, [f1] if f1 is not None else [])
+        if f1 is None or f2 is None:
+            continue
+        ring = plan_ring_meeting(t, robot.knowledge.grid, start_1, start_2, f1, f2, robot.params.robot_speed,
+                                 delay_i=free_1 - t, delay_j=free_2 - t)
+        if ring is None:
+            continue
+        robot.appointments[name] = (ring.meeting.point, ring.meeting.time)
+        mine = ring.tail_i if first is robot else ring.tail_j
+        my_start = start_1 if first is robot else start_2
+        lead = () if my_start == robot.position else _lead(robot, my_start)
+        return Plan(tuple(lead) + tuple(mine), "ring", ring.meeting.point)
+    return None
+
+
+def _lead(robot: AgentView, point: core.Point) -> Tuple[core.Point, ...]:
+    path = core.astar(robot.knowledge.grid, robot.position, point)
+    return tuple((float(x), float(y)) for x, y in path.points) if path.found else ()
+
+
+def keep_appointments(t: float, robot: AgentView, timeout: float) -> Optional[Plan]:
+    """The plan towards the earliest appointment when it is time to go, or waiting there.
+
+    Appointments more than ``timeout`` past their time are dropped: the ring carries on.
+    """
+    for name, (_, when) in list(robot.appointments.items()):
+        if t > when + timeout:
+            del robot.appointments[name]  # the neighbour did not come: give up on this meeting
+    if not robot.appointments:
+        return None
+    name, (point, when) = min(robot.appointments.items(), key=lambda kv: kv[1][1])
+    if math.dist(point, robot.position) < 1.0:
+        return Plan((), "wait", point)
+    travel = _leg_time(robot, robot.position, point)
+    if t + travel + 2.0 < when:
+        return None  # time to spare: explore meanwhile
+    path = core.astar(robot.knowledge.grid, robot.position, point)
+    if not path.found:
+        del robot.appointments[name]
+        return None
+    return Plan(tuple((float(x), float(y)) for x, y in path.points), "ring", point)
+
+
+def can_make(robot: AgentView, t: float, via: core.Point) -> bool:
+    """``eq:update_frontier``: True when going to ``via`` still makes the next appointment."""
+    if not robot.appointments:
+        return True
+    point, when = min(robot.appointments.values(), key=lambda v: v[1])
+    return t + _leg_time(robot, robot.position, via) + _leg_time(robot, via, point) <= when
