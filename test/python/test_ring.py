@@ -55,3 +55,29 @@ def test_unreachable_frontier_gives_no_plan_and_speed_is_checked():
     assert plan_ring_meeting(0.0, walled, (1.5, 1.5), (1.5, 1.5), (1.5, 1.5), (3.5, 1.5), 1.0) is None
     with pytest.raises(ValueError, match="speed"):
         plan_ring_meeting(0.0, HALL, (1.5, 1.5), (1.5, 1.5), (2.5, 1.5), (3.5, 1.5), 0.0)
+
+
+def _view(position, appointments):
+    from bodyguards.sim.knowledge import Knowledge
+    from bodyguards.sim.strategy_api import AgentView, MissionParams
+
+    params = MissionParams(goal=(20.5, 1.5), robot_speed=1.0, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
+                           detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=2)
+    knowledge = Knowledge.unknown_like(HALL)
+    knowledge.grid.data[:] = HALL.data
+    return AgentView("robot_0", 0, position, knowledge, params, appointments=dict(appointments))
+
+
+def test_appointments_are_kept_in_time_and_given_up_after_the_timeout():
+    from bodyguards.strategy.ring_robot import can_make, keep_appointments
+
+    robot = _view((2.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
+    assert keep_appointments(0.0, robot, timeout=10.0) is None       # 10 s away, 30 s to go: explore
+    going = keep_appointments(19.0, robot, timeout=10.0)             # now it is time to go
+    assert going.mode == "ring" and going.target == (12.5, 1.5)
+    assert can_make(robot, 0.0, (5.5, 1.5)) and can_make(robot, 0.0, (1.5, 1.5 + 0.0)) is not False
+    assert not can_make(robot, 25.0, (5.5, 1.5))
+    at_point = _view((12.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
+    assert keep_appointments(35.0, at_point, timeout=10.0).mode == "wait"
+    assert keep_appointments(41.0, at_point, timeout=10.0) is None   # the peer never came
+    assert at_point.appointments == {}
