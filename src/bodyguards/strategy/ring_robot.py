@@ -73,6 +73,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
         if ring is None:
             continue
         robot.appointments[name] = (ring.meeting.point, ring.meeting.time)
+        robot.memory["ring_frontier"] = ring.frontier_i if first is robot else ring.frontier_j
         mine = ring.tail_i if first is robot else ring.tail_j
         my_start = start_1 if first is robot else start_2
         lead = () if my_start == robot.position else _lead(robot, my_start)

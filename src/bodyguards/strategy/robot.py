@@ -80,6 +80,11 @@ def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -
     return (x, y), rest
 
 
+def _passed(plan: Plan, point: core.Point) -> bool:
+    """True when ``point`` is no longer among the plan's remaining waypoints."""
+    return all(math.dist(q, point) > 1e-6 for q in plan.waypoints)
+
+
 def _appointment_points(robot: AgentView) -> List[core.Point]:
     return [point for point, _ in robot.appointments.values()]
 
@@ -157,7 +162,10 @@ class BodyGuardsRobot:
             if tail is not None:
                 self._timing(robot, "meeting", t0)
                 return self._maybe_return(t, robot, tail)
-            if plan.mode == "ring" and plan.waypoints:
+            frontier = mem.get("ring_frontier")
+            if plan.mode == "ring" and plan.waypoints and frontier is not None and _passed(plan, frontier):
+                mem["ring_frontier"] = None  # eq:update_frontier: its frontier is behind; use the slack
+            elif plan.mode == "ring" and plan.waypoints:
                 return self._maybe_return(t, robot, plan)
             going = keep_appointments(t, robot, self.params.meeting_timeout)
             if going is not None:
