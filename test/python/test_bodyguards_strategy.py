@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bodyguards import cli
@@ -43,3 +44,39 @@ def test_bodyguards_escorts_the_operator_safely_on_tiny_worlds(tmp_path, world):
     assert summary["safety_violations"] == 0
     assert summary["return_events"] >= 1
     assert "return_opt" in summary["planning_ms"]
+
+
+# The short way (bottom corridor) is held by an adversary nobody knows of; the long way
+# round the top is safe.
+_LAYOUT = ascii_grid(list(reversed([
+    "########################",
+    "#......................#",
+    "#.####################.#",
+    "#.####################.#",
+    "#.####################.#",
+    "#.####################.#",
+    "#......................#",
+    "########################",
+])))
+# Each layout cell is 3 x 3 cells of 0.2 m: corridors 0.6 m wide, the map 14.4 m x 4.8 m.
+TWO_WAYS = _LAYOUT.with_data(np.kron(_LAYOUT.data, np.ones((3, 3), np.int8)).astype(np.int8))
+TWO_WAYS = type(TWO_WAYS)(TWO_WAYS.data, 0.2)
+
+
+def test_robot_that_finds_the_short_corridor_blocked_returns_and_the_operator_goes_round():
+    from bodyguards import core
+    from bodyguards.sim.engine import SimConfig, Simulation
+    from bodyguards.strategy.bodyguards import BodyGuardsStrategy
+
+    params = MissionParams(goal=(13.5, 0.9), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3,
+                           sensor_range=8.0, detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=1)
+    adversary = core.Adversary((7.2, 0.9), 3.0)
+    sim = Simulation(TWO_WAYS, (0.9, 0.9), [(0.9, 0.9)], [adversary], params, BodyGuardsStrategy(),
+                     SimConfig(time_limit=1500))
+    assert sim.run() == "reached"
+    assert sim.safety.report.violations == 0
+    detected = sim.robots[0].view.knowledge.detected[0]
+    returns = [e.time for e in sim.events if e.kind == "return" and e.time > detected]
+    assert returns, "the robot did not come back to tell the operator"
+    ys = [y for _, _, y in sim.operator.trajectory]
+    assert max(ys) > 3.6  # the operator went round the top

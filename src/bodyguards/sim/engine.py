@@ -116,7 +116,7 @@ class Simulation:
                 continue
             ax, ay = self.truth.cell_of(a.position)
             if cleared[ay, ax]:
-                view.knowledge.learn_adversary(k, a)
+                view.knowledge.learn_adversary(k, a, self.t)
         if self.find_time is None:
             gx, gy = self.truth.cell_of(self.params.goal)
             if view.knowledge.grid.data[gy, gx] >= 0:

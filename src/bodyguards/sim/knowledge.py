@@ -21,6 +21,7 @@ class Knowledge:
         cleared: cells seen from within detection range: an adversary there would be known.
             Sensors map farther than they detect, so mapped is not the same as cleared.
         version: grows whenever the map or the adversaries change (for strategies' caches).
+        detected: when this agent itself detected each adversary [s].
     """
 
     grid: core.GridMap
@@ -28,6 +29,7 @@ class Knowledge:
     cleared: np.ndarray
     adversaries: Dict[int, core.Adversary] = field(default_factory=dict)
     version: int = 0
+    detected: Dict[int, float] = field(default_factory=dict)
 
     @classmethod
     def unknown_like(cls, truth: core.GridMap) -> Knowledge:
@@ -68,8 +70,10 @@ class Knowledge:
         data[~self.cleared & (data >= 0) & (data < self.grid.occupied_threshold)] = core.UNKNOWN
         return self.grid.with_data(data)
 
-    def learn_adversary(self, key: int, adversary: core.Adversary) -> None:
-        """Records a detected adversary."""
+    def learn_adversary(self, key: int, adversary: core.Adversary, t: Optional[float] = None) -> None:
+        """Records an adversary, detected at time ``t`` [s] (None: heard from another agent)."""
+        if t is not None:
+            self.detected.setdefault(key, t)
         if self.adversaries.get(key) != adversary:
             self.adversaries[key] = adversary
             self.version += 1
