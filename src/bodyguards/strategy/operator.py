@@ -139,4 +139,5 @@ def operator_step(operator, params: OperatorParams = OperatorParams()):
     decision = plan_operator(operator.position, operator.knowledge.risk_view(), operator.knowledge.adversary_list(),
                              operator.params.goal, params)
     estimate = decision.estimate if math.isfinite(decision.estimate) else None
-    return Plan(decision.path, "move" if decision.path else "wait", decision.target, estimate)
+    moving = len(decision.path) > 1 or (decision.path and math.dist(decision.path[0], operator.position) > 1e-6)
+    return Plan(decision.path, "move" if moving else "wait", decision.target, estimate)

@@ -20,6 +20,7 @@ from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.returns import ReturnParams, optimize_return
+from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import can_make, keep_appointments, ring_meeting
 
 
@@ -254,6 +255,12 @@ class BodyGuardsRobot:
             return explore
         if robot.knowledge.version == mem.get("shared_version"):
             return explore  # nothing new to tell
+        if self.params.ring and robot.appointments:
+            # subsubsec:integration-return-event: of two ring neighbours, the predecessor
+            # carries their news to the operator before their next meeting.
+            peer = min(robot.appointments.items(), key=lambda kv: kv[1][1])[0]
+            if not is_predecessor(robot.index, _index(peer), robot.params.robots):
+                return explore
         if t < mem.get("next_return_check", -math.inf) and explore.mode != "idle":
             return explore
         mem["next_return_check"] = t + self.params.return_period
