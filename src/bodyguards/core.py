@@ -141,6 +141,11 @@ class GridMap:
         return math.floor(fx), math.floor(fy)
 
 
+def as_points(points: np.ndarray) -> Tuple[Point, ...]:
+    """An ``(N, 2)`` array of world positions as a tuple of ``(x, y)`` float pairs [m]."""
+    return tuple((float(x), float(y)) for x, y in points)
+
+
 @dataclass(frozen=True)
 class Frontier:
     """One 8-connected cluster of frontier cells.
@@ -181,6 +186,16 @@ class Path:
     def found(self) -> bool:
         """True when a path exists."""
         return self.cells.shape[0] > 0
+
+    @property
+    def waypoints(self) -> Tuple[Point, ...]:
+        """The path as waypoints [m], from the start cell's centre.
+
+        Starting at the centre rather than after it matters: the leg from an agent's exact
+        position to the next cell centre was never checked and may clip a corner, while the
+        centre of its own cell is on the way.
+        """
+        return as_points(self.points)
 
 
 @dataclass(frozen=True)

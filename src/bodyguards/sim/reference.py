@@ -10,7 +10,7 @@ estimated-via-distance to the goal.
 from __future__ import annotations
 
 import math
-from typing import List, Optional, Tuple
+from typing import List, Optional
 
 import numpy as np
 
@@ -18,12 +18,6 @@ from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, operator_step
-
-
-def _path_points(path: core.Path) -> Tuple[core.Point, ...]:
-    # From the start cell's centre: the leg from the exact position to the next cell centre
-    # was never checked and may clip a corner; the centre of one's own cell is on the way.
-    return tuple((float(x), float(y)) for x, y in path.points)
 
 
 def _nearest_frontier(grid: core.GridMap, targets: core.GridMap, position: core.Point, min_size: int, rank: int,
@@ -108,11 +102,11 @@ class ReferenceStrategy:
             else:
                 back = core.astar(grid, robot.position, target) if grid.contains(target) else None
                 if back is not None and back.found:
-                    return Plan(_path_points(back), "return", target)
+                    return Plan(back.waypoints, "return", target)
                 memory["stale_news"] = news.time  # no known way there: explore until new news
         if path is None:
             return Plan((), "idle")
-        return Plan(_path_points(path), "explore", tuple(path.points[-1]))
+        return Plan(path.waypoints, "explore", tuple(path.points[-1]))
 
     def plan_operator(self, t: float, operator: AgentView) -> Plan:
         """The risk-aware operator of :mod:`bodyguards.strategy.operator`."""

@@ -115,9 +115,9 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
         return OperatorPlan((), position, math.inf, False)
     if params.simplify and len(path.cells) > 2:
         points, _ = core.simplify_path(safe, path.cells)
-        waypoints = tuple((float(x), float(y)) for x, y in points)
+        waypoints = core.as_points(points)
     else:
-        waypoints = tuple((float(x), float(y)) for x, y in path.points)
+        waypoints = path.waypoints
     # The path starts at the centre of the operator's cell: only legs between checked points
     # are walked (the leg from the exact position into the next cell might clip a corner).
     return OperatorPlan(waypoints, target, estimate, to_goal)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -93,10 +93,6 @@ class RingPlan:
     tail_j: Tuple[core.Point, ...]
 
 
-def _points(path: core.Path) -> List[core.Point]:
-    return [(float(x), float(y)) for x, y in path.points]
-
-
 def plan_ring_meeting(t: float, nav: core.GridMap, start_i: core.Point, start_j: core.Point,
                       frontier_i: core.Point, frontier_j: core.Point, speed: float,
                       delay_i: float = 0.0, delay_j: float = 0.0) -> Optional[RingPlan]:
@@ -124,7 +120,7 @@ def plan_ring_meeting(t: float, nav: core.GridMap, start_i: core.Point, start_j:
     between = core.astar(nav, frontier_i, frontier_j)
     if not (to_fi.found and to_fj.found and between.found):
         return None
-    pts = _points(between)
+    pts = list(between.waypoints)
     steps = np.r_[0.0, np.cumsum(np.hypot(*np.diff(np.asarray(pts), axis=0).T))] if len(pts) > 1 else np.zeros(1)
     total = float(steps[-1])
     reach_i = t + delay_i + to_fi.length / speed
@@ -133,6 +129,6 @@ def plan_ring_meeting(t: float, nav: core.GridMap, start_i: core.Point, start_j:
     if best is None:
         return None
     k = best.index
-    tail_i = tuple(_points(to_fi)[1:] + pts[1:k + 1])
-    tail_j = tuple(_points(to_fj)[1:] + list(reversed(pts[k:-1])))
+    tail_i = to_fi.waypoints[1:] + tuple(pts[1:k + 1])
+    tail_j = to_fj.waypoints[1:] + tuple(reversed(pts[k:-1]))
     return RingPlan(tuple(frontier_i), tuple(frontier_j), best, tail_i, tail_j)

@@ -83,7 +83,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
 
 def _lead(robot: AgentView, point: core.Point) -> Tuple[core.Point, ...]:
     path = core.astar(robot.knowledge.grid, robot.position, point)
-    return tuple((float(x), float(y)) for x, y in path.points) if path.found else ()
+    return path.waypoints if path.found else ()
 
 
 def keep_appointments(t: float, robot: AgentView, timeout: float) -> Optional[Plan]:
@@ -106,7 +106,7 @@ def keep_appointments(t: float, robot: AgentView, timeout: float) -> Optional[Pl
     if not path.found:
         del robot.appointments[name]
         return None
-    return Plan(tuple((float(x), float(y)) for x, y in path.points), "ring", point)
+    return Plan(path.waypoints, "ring", point)
 
 
 def can_make(robot: AgentView, t: float, via: core.Point) -> bool:

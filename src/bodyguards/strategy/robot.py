@@ -57,12 +57,6 @@ class RobotParams:
     ring: bool = False
 
 
-def _points(path: core.Path) -> Tuple[core.Point, ...]:
-    # From the start cell's centre: the leg from the exact position to the next cell centre
-    # was never checked and may clip a corner; the centre of one's own cell is on the way.
-    return tuple((float(x), float(y)) for x, y in path.points)
-
-
 def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -> Tuple[core.Point, List[core.Point]]:
     """Where one ends after ``distance`` [m] along ``start`` -> waypoints, and what remains."""
     x, y = start
@@ -246,7 +240,7 @@ class BodyGuardsRobot:
             goal = best.frontier.representative
         if not path.found:
             return Plan((), "idle")
-        return Plan(_points(path), "explore", goal)
+        return Plan(path.waypoints, "explore", goal)
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan) -> Plan:
         mem = robot.memory
@@ -286,7 +280,7 @@ class BodyGuardsRobot:
             leg = core.astar(robot.knowledge.grid, start, best.meeting_point)
             if leg.found:
                 mem["meeting_time"] = best.meeting_time
-                return Plan(tuple(prefix) + _points(leg), "return", best.meeting_point)
+                return Plan(tuple(prefix) + leg.waypoints, "return", best.meeting_point)
         if waiting and robot.knowledge.version != mem.get("shared_version"):
             # The operator waits for news that, by the estimate, does not move it yet; it may
             # still clear its way. Bring it (event-triggered, as a fallback).
@@ -294,5 +288,5 @@ class BodyGuardsRobot:
             leg = core.astar(robot.knowledge.grid, robot.position, target)
             if leg.found:
                 mem["meeting_time"] = t + leg.length / robot.params.robot_speed
-                return Plan(_points(leg), "return", target)
+                return Plan(leg.waypoints, "return", target)
         return explore
