@@ -17,7 +17,7 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
-from bodyguards.strategy.frontier_cost import FrontierWeights, next_frontier_costs
+from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
@@ -88,12 +88,6 @@ def _index(name: str) -> int:
     """The index in a robot name such as "robot_2" (a large number for anything else)."""
     tail = name.rsplit("_", 1)[-1]
     return int(tail) if tail.isdigit() else 1 << 30
-
-
-def _near_cluster(grid: core.GridMap, frontier: core.Frontier, point: core.Point, radius: float) -> bool:
-    """True when ``point`` lies within ``radius`` [m] of a cell of ``frontier``."""
-    centers = grid.centers_of(frontier.cells)
-    return bool((np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1]) <= radius).any())
 
 
 def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> core.Point:
@@ -172,15 +166,21 @@ class BodyGuardsRobot:
                 return going
         return self._maybe_return(t, robot, explore)
 
-    def _choose(self, robot: AgentView, start: core.Point, avoid: List[core.Point]) -> Optional[core.Point]:
-        """``eq:next-frontier`` for a robot setting off from ``start``, away from ``avoid``."""
+    def _frontier_costs(self, robot: AgentView, start: core.Point, operator_position: core.Point
+                        ) -> Tuple[core.GridMap, List[FrontierCost]]:
+        """The cleared view (holes filled) and ``eq:next-frontier`` costs from ``start``."""
         p = self.params
         targets = fill_unknown_holes(robot.knowledge.risk_view(), p.hole_area)
-        estimate = estimate_operator(robot, robot.operator_news.time if robot.operator_news else 0.0)
-        operator_position = estimate[0] if estimate else start
         costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
                                     robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
                                     p.min_cluster_size, nav_map=robot.knowledge.grid)
+        return targets, costs
+
+    def _choose(self, robot: AgentView, start: core.Point, avoid: List[core.Point]) -> Optional[core.Point]:
+        """``eq:next-frontier`` for a robot setting off from ``start``, away from ``avoid``."""
+        p = self.params
+        estimate = estimate_operator(robot, robot.operator_news.time if robot.operator_news else 0.0)
+        _, costs = self._frontier_costs(robot, start, estimate[0] if estimate else start)
         for c in costs:
             rep = c.frontier.representative
             if math.isfinite(c.robot_distance) and all(math.dist(rep, q) > p.peer_radius for q in avoid):
@@ -190,13 +190,10 @@ class BodyGuardsRobot:
     def _explore(self, t: float, robot: AgentView) -> Plan:
         p = self.params
         mem = robot.memory
-        targets = fill_unknown_holes(robot.knowledge.risk_view(), p.hole_area)
         nav = robot.knowledge.grid
         estimate = estimate_operator(robot, t)
         operator_position = estimate[0] if estimate else robot.position
-        costs = next_frontier_costs(targets, robot.position, operator_position, robot.params.goal,
-                                    robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
-                                    p.min_cluster_size, nav_map=nav)
+        targets, costs = self._frontier_costs(robot, robot.position, operator_position)
         given_up: List[core.Point] = mem.setdefault("given_up", [])
         current = robot.plan
         if current.mode == "explore" and current.target is not None and math.dist(current.target, robot.position) < 0.5:
@@ -224,7 +221,8 @@ class BodyGuardsRobot:
                 pinned[id(c)] = near
             if any(math.dist(rep, q) <= p.peer_radius for q in peers):
                 cost += p.peer_penalty
-            if current.target is not None and _near_cluster(targets, c.frontier, current.target, 1.5):
+            if current.target is not None and math.dist(_nearest_cell(targets, c.frontier, current.target),
+                                                        current.target) <= 1.5:
                 current_cost = min(current_cost, cost)
             if cost < best_cost:
                 best, best_cost = c, cost
