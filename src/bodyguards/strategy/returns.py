@@ -23,7 +23,7 @@ import numpy as np
 from ortools.linear_solver import pywraplp
 
 from bodyguards import core
-from bodyguards.strategy.holes import fill_unknown_holes
+from bodyguards.strategy.operator import OperatorParams, safe_operator_map
 
 Point = core.Point
 
@@ -280,9 +280,9 @@ class _Estimate:
 def _estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal: Point,
               params: ReturnParams) -> _Estimate:
     """``M-bar`` of ``eq:map-update`` for ``view`` and the goal-side terms of ``chi``."""
-    filled = fill_unknown_holes(view, params.hole_area)
-    safe = core.safe_map(filled, adversaries, params.risk_range, params.sample_step,
-                         min_cluster_size=params.min_cluster_size).grid
+    safe = safe_operator_map(view, adversaries, OperatorParams(
+        risk_range=params.risk_range, sample_step=params.sample_step,
+        min_cluster_size=params.min_cluster_size, hole_area=params.hole_area)).grid
     gx, gy = safe.cell_of(goal, "goal")
     fronts = core.frontiers(safe, min_cluster_size=params.min_cluster_size)
     reps = np.array([f.representative_cell for f in fronts], dtype=np.intp).reshape(-1, 2)
