@@ -10,13 +10,13 @@ COMMON=(cmake make g++ pkg-config python3-dev python3-venv libopencv-dev libeige
 if [[ -d /opt/ros/noetic ]]; then
   PACKAGES=("${COMMON[@]}" ros-noetic-ros-base ros-noetic-nav-msgs ros-noetic-geometry-msgs
             ros-noetic-visualization-msgs ros-noetic-nodelet ros-noetic-pluginlib
-            ros-noetic-rostest ros-noetic-message-generation ros-noetic-message-runtime
+            ros-noetic-rostest ros-noetic-rosbag ros-noetic-message-generation ros-noetic-message-runtime
             ros-noetic-ompl python3-catkin-lint)
 else
   PACKAGES=("${COMMON[@]}" catkin ros-base-dev libroscpp-dev python3-rospy rosbash
             libnav-msgs-dev python3-nav-msgs libgeometry-msgs-dev python3-geometry-msgs
             libvisualization-msgs-dev python3-visualization-msgs libstd-msgs-dev
-            libnodeletlib-dev pluginlib-dev python3-rostest ros-message-generation
+            libnodeletlib-dev pluginlib-dev python3-rostest python3-rosbag ros-message-generation
             ros-message-runtime libompl-dev catkin-lint)
 fi
 

@@ -59,8 +59,9 @@ def test_bag_is_complete_and_readable_after_an_interrupt_or_failure(tmp_path, er
 
 
 def test_bag_passes_rosbag_info_and_check(tmp_path):
-    if shutil.which("rosbag") is None or not SETUP.exists():
-        pytest.skip("ROS 1 rosbag tools are not installed")
+    # `make test` installs the rosbag tools and builds the workspace: both must be there.
+    assert shutil.which("rosbag") is not None, "rosbag is not installed (tools/system_packages.sh)"
+    assert SETUP.exists(), f"{SETUP} is missing: run make build"
     sim = _sim()
     bag = tmp_path / "mission.bag"
     with MissionBag(bag, sim):
