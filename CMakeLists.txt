@@ -17,8 +17,10 @@ find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
 
-add_message_files(FILES Adversary.msg AdversaryArray.msg CommEvent.msg)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+add_message_files(FILES Adversary.msg AdversaryArray.msg CommEvent.msg Frontier.msg FrontierArray.msg
+  RobotPlan.msg InfoPacket.msg LinkState.msg)
+add_service_files(FILES PlanPath.srv GetFrontiers.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
