@@ -73,11 +73,54 @@ def test_appointments_are_kept_in_time_and_given_up_after_the_timeout():
 
     robot = _view((2.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
     assert keep_appointments(0.0, robot, timeout=10.0) is None       # 10 s away, 30 s to go: explore
-    going = keep_appointments(19.0, robot, timeout=10.0)             # now it is time to go
+    assert keep_appointments(9.0, robot, timeout=10.0) is None       # still 10 s to spare
+    going = keep_appointments(11.0, robot, timeout=10.0)             # now it is time to go
     assert going.mode == "ring" and going.target == (12.5, 1.5)
     assert can_make(robot, 0.0, (5.5, 1.5)) and can_make(robot, 0.0, (1.5, 1.5 + 0.0)) is not False
     assert not can_make(robot, 25.0, (5.5, 1.5))
     at_point = _view((12.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
+    assert keep_appointments(5.0, at_point, timeout=10.0) is None    # early: explore meanwhile
+    assert keep_appointments(5.0, at_point, timeout=10.0, spare_time_explores=False).mode == "wait"
     assert keep_appointments(35.0, at_point, timeout=10.0).mode == "wait"
     assert keep_appointments(41.0, at_point, timeout=10.0) is None   # the peer never came
     assert at_point.appointments == {}
+
+
+def _peer_news(t, appointments):
+    from bodyguards.sim.strategy_api import PeerNews, Plan
+
+    return PeerNews(t, (12.5, 1.5), Plan(), dict(appointments))
+
+
+def test_successor_takes_on_the_meeting_time_its_predecessor_postponed():
+    from bodyguards.strategy.ring_robot import adopt_postponed, next_appointment
+
+    successor = _view((12.5, 1.5), {"robot_0": ((15.5, 1.5), 40.0)})
+    successor.name, successor.index = "robot_1", 1
+    successor.peers["robot_0"] = _peer_news(10.0, {"robot_1": ((15.5, 1.5), 70.0)})
+    adopt_postponed(11.0, successor, robots=2)
+    assert next_appointment(successor) == ("robot_0", (15.5, 1.5), 70.0)
+    # Old news, another meeting point, an earlier time or news from a successor change nothing.
+    for t, appointment in ((20.0, ((15.5, 1.5), 90.0)), (11.0, ((3.5, 1.5), 90.0)), (11.0, ((15.5, 1.5), 50.0))):
+        successor.peers["robot_0"] = _peer_news(10.0, {"robot_1": appointment})
+        adopt_postponed(t, successor, robots=2)
+        assert successor.appointments["robot_0"] == ((15.5, 1.5), 70.0)
+    predecessor = _view((12.5, 1.5), {"robot_1": ((15.5, 1.5), 40.0)})
+    predecessor.peers["robot_1"] = _peer_news(10.0, {"robot_0": ((15.5, 1.5), 70.0)})
+    adopt_postponed(11.0, predecessor, robots=2)
+    assert predecessor.appointments["robot_1"] == ((15.5, 1.5), 40.0)
+
+
+def test_a_return_keeps_the_next_appointment_or_the_predecessor_postpones_it():
+    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
+
+    planner = BodyGuardsRobot(RobotParams(ring=True))
+    robot = _view((10.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
+    # Meeting the operator at x=4.5 at t=10 leaves 8 m back: there by t=18, before 30.
+    assert planner._keeps_appointment(robot, (4.5, 1.5), 10.0, postpone=None)
+    # At t=25 it would be back only at t=33: not without postponing ...
+    assert not planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone=None)
+    assert robot.appointments["robot_1"] == ((12.5, 1.5), 30.0)
+    # ... which moves the meeting to when the robot can be there (eq:return-event).
+    assert planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone="robot_1")
+    assert robot.appointments["robot_1"] == ((12.5, 1.5), pytest.approx(33.0))

@@ -22,6 +22,7 @@ Chooser = Callable[[AgentView, core.Point, List[core.Point]], Optional[core.Poin
 
 DUE_SLACK = 20.0  # [s] an appointment this close counts as the meeting when both are in contact
 RECENT = 2.5  # [s] news this fresh means the two are meeting now
+SPARE = 10.0  # [s] a robot this far ahead of its appointment explores meanwhile
 
 
 def _leg_time(robot: AgentView, start: core.Point, goal: core.Point) -> float:
@@ -73,6 +74,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
         if ring is None:
             continue
         robot.appointments[name] = (ring.meeting.point, ring.meeting.time)
+        robot.memory["ring_peer"] = name
         robot.memory["ring_frontier"] = ring.frontier_i if first is robot else ring.frontier_j
         mine = ring.tail_i if first is robot else ring.tail_j
         my_start = start_1 if first is robot else start_2
@@ -81,15 +83,49 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
     return None
 
 
+def adopt_postponed(t: float, robot: AgentView, robots: int) -> None:
+    """Takes on a meeting time that the predecessor postponed for its return (``eq:return-event``).
+
+    The predecessor decides at the meeting whether to see the operator before the next one
+    and, if so, moves their meeting later; its successor learns the new time from the
+    predecessor's appointments in their exchanges while they are still in contact.
+    """
+    for j in ring_neighbours(robot.index, robots):
+        name = f"robot_{j}"
+        peer = robot.peers.get(name)
+        mine = robot.appointments.get(name)
+        if peer is None or mine is None or t - peer.time > RECENT or not is_predecessor(j, robot.index, robots):
+            continue
+        theirs = peer.appointments.get(robot.name)
+        if theirs is not None and math.dist(theirs[0], mine[0]) < 1.0 and theirs[1] > mine[1]:
+            robot.appointments[name] = theirs
+
+
+def next_appointment(robot: AgentView) -> Optional[Tuple[str, core.Point, float]]:
+    """The earliest appointment: (peer name, point [m], time [s]), or None."""
+    if not robot.appointments:
+        return None
+    name, (point, when) = min(robot.appointments.items(), key=lambda kv: kv[1][1])
+    return name, point, when
+
+
 def _lead(robot: AgentView, point: core.Point) -> Tuple[core.Point, ...]:
     path = core.astar(robot.knowledge.grid, robot.position, point)
     return path.waypoints if path.found else ()
 
 
-def keep_appointments(t: float, robot: AgentView, timeout: float) -> Optional[Plan]:
+def keep_appointments(t: float, robot: AgentView, timeout: float, spare_time_explores: bool = True
+                      ) -> Optional[Plan]:
     """The plan towards the earliest appointment when it is time to go, or waiting there.
 
     Appointments more than ``timeout`` past their time are dropped: the ring carries on.
+
+    Args:
+        t: now [s].
+        robot: the robot's view; expired appointments are removed from it.
+        timeout: how long past an appointment's time the robot waits [s].
+        spare_time_explores: with time to spare before the appointment, return None so that
+            the robot explores meanwhile (``eq:update_frontier``); False to go (or wait) anyway.
     """
     for name, (_, when) in list(robot.appointments.items()):
         if t > when + timeout:
@@ -97,11 +133,12 @@ def keep_appointments(t: float, robot: AgentView, timeout: float) -> Optional[Pl
     if not robot.appointments:
         return None
     name, (point, when) = min(robot.appointments.items(), key=lambda kv: kv[1][1])
-    if math.dist(point, robot.position) < 1.0:
-        return Plan((), "wait", point)
-    travel = _leg_time(robot, robot.position, point)
-    if t + travel + 2.0 < when:
+    here = math.dist(point, robot.position) < 1.0
+    travel = 0.0 if here else _leg_time(robot, robot.position, point)
+    if spare_time_explores and t + travel + SPARE < when:
         return None  # time to spare: explore meanwhile
+    if here:
+        return Plan((), "wait", point)
     path = core.astar(robot.knowledge.grid, robot.position, point)
     if not path.found:
         del robot.appointments[name]

@@ -21,7 +21,7 @@ from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, nex
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
-from bodyguards.strategy.ring_robot import can_make, keep_appointments, ring_meeting
+from bodyguards.strategy.ring_robot import adopt_postponed, can_make, keep_appointments, next_appointment, ring_meeting
 
 
 @dataclass(frozen=True)
@@ -146,22 +146,38 @@ class BodyGuardsRobot:
             if robot.operator_news is not None:
                 mem["stale_news"] = robot.operator_news.time  # nobody came: stop chasing this news
         if self.params.ring and robot.params.robots >= 2:
-            t0 = time.perf_counter()
-            tail = ring_meeting(t, robot, robot.params.robots, self._choose)
-            if tail is not None:
-                self._timing(robot, "meeting", t0)
-                return self._maybe_return(t, robot, tail)
-            frontier = mem.get("ring_frontier")
-            if plan.mode == "ring" and plan.waypoints and frontier is not None and _passed(plan, frontier):
-                mem["ring_frontier"] = None  # eq:update_frontier: its frontier is behind; use the slack
-            elif plan.mode == "ring" and plan.waypoints:
-                return self._maybe_return(t, robot, plan)
-            going = keep_appointments(t, robot, self.params.meeting_timeout)
-            if going is not None:
-                return going
+            return self._ring_plan(t, robot)
+        return self._maybe_return(t, robot, self._explore(t, robot))
+
+    def _ring_plan(self, t: float, robot: AgentView) -> Plan:
+        """``subsubsec:ring``: meetings with ring neighbours, their return events, adaptation."""
+        mem = robot.memory
+        plan = robot.plan
+        n = robot.params.robots
+        adopt_postponed(t, robot, n)
+        t0 = time.perf_counter()
+        tail = ring_meeting(t, robot, n, self._choose)
+        if tail is not None:
+            self._timing(robot, "meeting", t0)
+            peer = mem["ring_peer"]
+            if is_predecessor(robot.index, _index(peer), n):
+                # subsubsec:integration-return-event: the predecessor, who has the latest
+                # news, decides now whether to see the operator before the next meeting.
+                mem["next_return_check"] = -math.inf
+                return self._maybe_return(t, robot, tail, postpone=peer)
+            return tail
+        frontier = mem.get("ring_frontier")
+        if plan.mode == "ring" and plan.waypoints and frontier is not None and _passed(plan, frontier):
+            mem["ring_frontier"] = None  # eq:update_frontier: its frontier is behind; use the slack
+        elif plan.mode == "ring" and plan.waypoints:
+            return self._maybe_return(t, robot, plan)  # follow the tailing plan
+        going = keep_appointments(t, robot, self.params.meeting_timeout)
+        if going is not None:
+            return going  # no time to spare: to the meeting point, or wait there
+        # eq:update_frontier: the best frontier now, taken when it still makes the appointment.
         explore = self._explore(t, robot)
-        if self.params.ring and explore.target is not None and not can_make(robot, t, explore.target):
-            going = keep_appointments(t, robot, self.params.meeting_timeout)
+        if explore.target is not None and not can_make(robot, t, explore.target):
+            going = keep_appointments(t, robot, self.params.meeting_timeout, spare_time_explores=False)
             if going is not None:
                 return going
         return self._maybe_return(t, robot, explore)
@@ -240,19 +256,19 @@ class BodyGuardsRobot:
             return Plan((), "idle")
         return Plan(path.waypoints, "explore", goal)
 
-    def _maybe_return(self, t: float, robot: AgentView, explore: Plan) -> Plan:
+    def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
+        """``explore``, or a return event (``eq:sub-problem``, ``eq:robot-plan``) when it pays.
+
+        In a ring a return must keep the robot's next appointment; only with ``postpone`` (the
+        predecessor deciding at a meeting) is the meeting with that peer moved later instead,
+        as ``eq:return-event`` asks.
+        """
         mem = robot.memory
         news = robot.operator_news
         if news is None or mem.get("stale_news") == news.time or "operator_view" not in mem:
             return explore
         if robot.knowledge.version == mem.get("shared_version"):
             return explore  # nothing new to tell
-        if self.params.ring and robot.appointments:
-            # subsubsec:integration-return-event: of two ring neighbours, the predecessor
-            # carries their news to the operator before their next meeting.
-            peer = min(robot.appointments.items(), key=lambda kv: kv[1][1])[0]
-            if not is_predecessor(robot.index, _index(peer), robot.params.robots):
-                return explore
         if t < mem.get("next_return_check", -math.inf) and explore.mode != "idle":
             return explore
         mem["next_return_check"] = t + self.params.return_period
@@ -276,15 +292,39 @@ class BodyGuardsRobot:
             prefix = list(explore.waypoints[: best.robot_index])
             start = prefix[-1] if prefix else robot.position
             leg = core.astar(robot.knowledge.grid, start, best.meeting_point)
-            if leg.found:
+            if leg.found and self._keeps_appointment(robot, best.meeting_point, best.meeting_time, postpone):
                 mem["meeting_time"] = best.meeting_time
                 return Plan(tuple(prefix) + leg.waypoints, "return", best.meeting_point)
         if waiting and robot.knowledge.version != mem.get("shared_version"):
             # The operator waits for news that, by the estimate, does not move it yet; it may
-            # still clear its way. Bring it (event-triggered, as a fallback).
+            # still clear its way. Bring it (event-triggered, as a fallback), even if that
+            # makes the robot late for its next meeting: the operator comes first.
             target = op_path[-1] if op_path else op_position
             leg = core.astar(robot.knowledge.grid, robot.position, target)
-            if leg.found:
-                mem["meeting_time"] = t + leg.length / robot.params.robot_speed
+            arrival = t + leg.length / robot.params.robot_speed
+            upcoming = next_appointment(robot)
+            if leg.found and self._keeps_appointment(robot, target, arrival, upcoming[0] if upcoming else None):
+                mem["meeting_time"] = arrival
                 return Plan(leg.waypoints, "return", target)
         return explore
+
+    def _keeps_appointment(self, robot: AgentView, point: core.Point, when: float, postpone: Optional[str]) -> bool:
+        """True when, after seeing the operator at ``point`` at ``when``, the next appointment holds.
+
+        With ``postpone`` naming the peer of the next appointment, a late return moves that
+        appointment to when the robot can be there (``eq:return-event``'s updated meeting time).
+        """
+        upcoming = next_appointment(robot)
+        if upcoming is None:
+            return True
+        peer, meeting, meeting_time = upcoming
+        back = core.astar(robot.knowledge.grid, point, meeting)
+        if not back.found:
+            return False
+        ready = when + back.length / robot.params.robot_speed
+        if ready <= meeting_time:
+            return True
+        if peer != postpone:
+            return False
+        robot.appointments[peer] = (meeting, ready)
+        return True
