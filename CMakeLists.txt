@@ -57,14 +57,39 @@ target_compile_options(_core PRIVATE -Wall -Wextra)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
+# ---- ROS side: message conversions, grid planner nodelet and node ------------
+add_library(bodyguards_ros
+  src/ros/grid_conversions.cpp
+  src/ros/grid_planner.cpp
+)
+target_link_libraries(bodyguards_ros bodyguards_core ${catkin_LIBRARIES})
+add_dependencies(bodyguards_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+target_compile_options(bodyguards_ros PRIVATE -Wall -Wextra -Wpedantic)
+
+add_library(bodyguards_nodelets src/ros/grid_planner_nodelet.cpp)
+target_link_libraries(bodyguards_nodelets bodyguards_ros ${catkin_LIBRARIES})
+target_compile_options(bodyguards_nodelets PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(grid_planner_node src/ros/grid_planner_node.cpp)
+target_link_libraries(grid_planner_node bodyguards_ros ${catkin_LIBRARIES})
+target_compile_options(grid_planner_node PRIVATE -Wall -Wextra -Wpedantic)
+
 # ---- install -----------------------------------------------------------------
 install(TARGETS bodyguards_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 #catkin_lint: ignore_once undefined_target
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(TARGETS bodyguards_ros bodyguards_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS grid_planner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# rospy nodes: entry points that re-execute in the project's venv (bodyguards.ros.entry).
+catkin_install_python(PROGRAMS scripts/robot_node scripts/operator_node scripts/comm_relay scripts/sim_node
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -77,4 +102,6 @@ if(CATKIN_ENABLE_TESTING)
     test/core/holes_test.cpp
   )
   target_link_libraries(core_test bodyguards_core ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(grid_conversions_test test/ros/grid_conversions_test.cpp)
+  target_link_libraries(grid_conversions_test bodyguards_ros ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
 endif()

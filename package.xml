@@ -34,4 +34,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

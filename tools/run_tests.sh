@@ -39,17 +39,31 @@ PY
   passed=$((passed + t - f)); failed=$((failed + f))
 }
 
-run_suite gtest "$DEVEL/lib/bodyguards/core_test" --gtest_output="xml:$RESULTS/gtest.xml"
-[[ -f $RESULTS/gtest.xml ]] && count_junit "$RESULTS/gtest.xml"
+shopt -s nullglob
+# Every gtest binary catkin built (core_test, grid_conversions_test, ...).
+for t in "$DEVEL"/lib/bodyguards/*_test; do
+  [[ -x $t ]] || continue
+  name=$(basename "$t")
+  run_suite "gtest $name" "$t" --gtest_output="xml:$RESULTS/gtest_$name.xml"
+  if [[ -f $RESULTS/gtest_$name.xml ]]; then count_junit "$RESULTS/gtest_$name.xml"; else failed=$((failed + 1)); fi
+done
 
 run_suite pytest "$VENV/bin/python" -m pytest -q -p no:cacheprovider "$ROOT/test/python" \
   --junitxml="$RESULTS/pytest.xml"
 [[ -f $RESULTS/pytest.xml ]] && count_junit "$RESULTS/pytest.xml"
 
-shopt -s nullglob
+# Each rostest's test nodes write rosunit-*.xml with their test cases; a test node that
+# died before writing one counts as one failure.
 for t in "$ROOT"/test/rostest/*.test; do
   name=$(basename "$t" .test)
-  run_suite "rostest $name" rostest --results-filename "rostest_$name.xml" bodyguards "$(basename "$t")"
+  out="$RESULTS/rostest_$name"
+  mkdir -p "$out"
+  failures_before=${#failed_suites[@]}
+  ROS_TEST_RESULTS_DIR="$out" run_suite "rostest $name" rostest --results-base-dir "$out" \
+    --results-filename "rostest_$name.xml" bodyguards "$(basename "$t")"
+  cases=("$out"/bodyguards/rosunit-*.xml)
+  for x in "${cases[@]}"; do count_junit "$x"; done
+  if [[ ${#cases[@]} -eq 0 && ${#failed_suites[@]} -gt $failures_before ]]; then failed=$((failed + 1)); fi
 done
 
 echo

@@ -132,14 +132,14 @@ std::vector<Cell> cellsArg(const py::handle& obj, const char* name) {
   return cells;
 }
 
-std::vector<Adversary> adversariesArg(const py::handle& cells_obj, const py::handle& ranges_obj) {
+std::vector<AdversaryCell> adversariesArg(const py::handle& cells_obj, const py::handle& ranges_obj) {
   const std::vector<Cell> cells = cellsArg(cells_obj, "adversary_cells");
   py::array r = checkedArray(ranges_obj, "risk_ranges");
   auto ranges = r.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
   if (ranges.ndim() != 1 || static_cast<std::size_t>(ranges.shape(0)) != cells.size()) {
     throw CoreError("risk_ranges: expected one range [m] per adversary cell");
   }
-  std::vector<Adversary> out;
+  std::vector<AdversaryCell> out;
   for (std::size_t k = 0; k < cells.size(); ++k) out.push_back({cells[k], ranges.at(k)});
   return out;
 }
@@ -179,13 +179,13 @@ PYBIND11_MODULE(_core, m) {
     FrontierConfig cfg;
     cfg.min_cluster_size = min_cluster_size;
     cfg.ignore_border = ignore_border;
-    std::vector<Frontier> fs;
+    std::vector<FrontierCluster> fs;
     {
       py::gil_scoped_release release;
       fs = findFrontiers(g.view, cfg);
     }
     py::list out;
-    for (Frontier& f : fs) {
+    for (FrontierCluster& f : fs) {
       const auto n = static_cast<py::ssize_t>(f.cells.size());
       std::vector<std::int32_t> cells(f.cells.begin(), f.cells.end());
       out.append(py::make_tuple(adopt(std::move(cells), {n}, py::dtype::of<std::int32_t>()),
@@ -265,7 +265,7 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("angles"), py::arg("max_range"));
 
   m.def("risk_regions", [](const PyGrid& g, const py::handle& cells, const py::handle& ranges) {
-    const std::vector<Adversary> adv = adversariesArg(cells, ranges);
+    const std::vector<AdversaryCell> adv = adversariesArg(cells, ranges);
     Mask mask;
     {
       py::gil_scoped_release release;
@@ -329,7 +329,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("safe_map", [zoneConfig](const PyGrid& g, const py::handle& cells, const py::handle& ranges,
                                  double risk_range, double sample_step, bool ignore_border,
                                  int min_cluster_size) {
-    const std::vector<Adversary> adv = adversariesArg(cells, ranges);
+    const std::vector<AdversaryCell> adv = adversariesArg(cells, ranges);
     const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border, min_cluster_size);
     SafeMap sm;
     {

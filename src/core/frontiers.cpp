@@ -79,10 +79,10 @@ Mask frontierMask(const GridView& grid, bool ignore_border) {
   return mask;
 }
 
-std::vector<Frontier> findFrontiers(const GridView& grid, const FrontierConfig& config) {
+std::vector<FrontierCluster> findFrontiers(const GridView& grid, const FrontierConfig& config) {
   config.validate();
   Mask mask = frontierMask(grid, config.ignore_border);
-  std::vector<Frontier> result;
+  std::vector<FrontierCluster> result;
   std::vector<int> queue;
   queue.reserve(1024);
   for (std::size_t seed = 0; seed < mask.size(); ++seed) {
@@ -105,7 +105,7 @@ std::vector<Frontier> findFrontiers(const GridView& grid, const FrontierConfig& 
       }
     }
     if (static_cast<int>(queue.size()) < config.min_cluster_size) continue;
-    Frontier f;
+    FrontierCluster f;
     f.cells = queue;
     double sx = 0.0;
     double sy = 0.0;

@@ -27,10 +27,10 @@ void UpdateSafeConfig::validate() const {
   }
 }
 
-Mask riskRegions(const GridView& grid, const std::vector<Adversary>& adversaries) {
+Mask riskRegions(const GridView& grid, const std::vector<AdversaryCell>& adversaries) {
   Mask out(grid.size(), 0);
   for (std::size_t k = 0; k < adversaries.size(); ++k) {
-    const Adversary& a = adversaries[k];
+    const AdversaryCell& a = adversaries[k];
     grid.requireInside(a.cell, "adversaries[" + std::to_string(k) + "]");
     addLosDisc(grid, a.cell, a.risk_range, out);
   }
@@ -45,7 +45,7 @@ std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& con
     fc.ignore_border = config.ignore_border;
     fc.min_cluster_size = config.min_cluster_size;
     std::fill(boundary.begin(), boundary.end(), 0);
-    for (const Frontier& f : findFrontiers(grid, fc)) {
+    for (const FrontierCluster& f : findFrontiers(grid, fc)) {
       for (int i : f.cells) boundary[i] = 1;
     }
   }
@@ -99,7 +99,7 @@ std::vector<std::int8_t> updateSafe(const GridView& grid, MaskView zones, MaskVi
   return out;
 }
 
-SafeMap computeSafeMap(const GridView& grid, const std::vector<Adversary>& adversaries,
+SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& adversaries,
                        const RiskZoneConfig& zone_config,
                        const UpdateSafeConfig& update_config) {
   SafeMap m;

@@ -19,7 +19,8 @@ struct FrontierConfig {
 };
 
 /// @brief One 8-connected cluster of frontier cells.
-struct Frontier {
+/// (Not `Frontier`: that is the generated message type bodyguards::Frontier.)
+struct FrontierCluster {
   std::vector<int> cells;    ///< row-major cell indices, in BFS order
   double centroid_x = 0.0;   ///< mean column [cells]
   double centroid_y = 0.0;   ///< mean row [cells]
@@ -34,6 +35,6 @@ Mask frontierMask(const GridView& grid, bool ignore_border = false);
 
 /// @brief Finds frontier cells and groups them into 8-connected clusters.
 /// Clusters are ordered by their first cell in row-major order.
-std::vector<Frontier> findFrontiers(const GridView& grid, const FrontierConfig& config = {});
+std::vector<FrontierCluster> findFrontiers(const GridView& grid, const FrontierConfig& config = {});
 
 }  // namespace bodyguards

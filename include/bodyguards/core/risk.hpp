@@ -10,7 +10,8 @@
 namespace bodyguards {
 
 /// @brief A known adversary: its cell and risk range.
-struct Adversary {
+/// (Not `Adversary`: that is the generated message type bodyguards::Adversary.)
+struct AdversaryCell {
   Cell cell;
   double risk_range = 3.0;  ///< [m], > 0
 };
@@ -37,7 +38,7 @@ struct UpdateSafeConfig {
 };
 
 /// @brief Union of the line-of-sight discs of @p adversaries: the known risk regions D_h.
-Mask riskRegions(const GridView& grid, const std::vector<Adversary>& adversaries);
+Mask riskRegions(const GridView& grid, const std::vector<AdversaryCell>& adversaries);
 
 /// @brief Boundary points sampled from the frontier cells of @p grid (see RiskZoneConfig).
 std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& config = {});
@@ -61,7 +62,7 @@ struct SafeMap {
 };
 
 /// @brief Z_h, D_h and UpdateSafe of @p grid in one call.
-SafeMap computeSafeMap(const GridView& grid, const std::vector<Adversary>& adversaries,
+SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& adversaries,
                        const RiskZoneConfig& zone_config = {},
                        const UpdateSafeConfig& update_config = {});
 
