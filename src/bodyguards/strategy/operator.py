@@ -28,6 +28,8 @@ class OperatorParams:
         min_cluster_size: frontier clusters smaller than this give no zone and no goal [cells].
         hole_area: unknown pockets up to this area are obstacles [m^2].
         simplify: shortcut the A* path with OMPL (never longer, never leaving safe space).
+        potential_zones: compute potential risk zones (``def:TEZ``); off, only known risk
+            regions are unsafe (the N-PRZ baseline).
     """
 
     risk_range: float = 3.0
@@ -35,6 +37,7 @@ class OperatorParams:
     min_cluster_size: int = 3
     hole_area: float = 0.3
     simplify: bool = True
+    potential_zones: bool = True
 
     def __post_init__(self) -> None:
         for name in ("risk_range", "sample_step"):
@@ -65,8 +68,14 @@ class OperatorPlan:
 
 def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
                       params: OperatorParams = OperatorParams()) -> core.SafeMap:
-    """``eq:map-update``: the safe map of the operator's view (holes filled first)."""
+    """``eq:map-update``: the safe map of the operator's view (holes filled first).
+
+    With ``params.potential_zones`` off, ``Z_h`` is empty and only known risk regions are unsafe.
+    """
     grid = fill_unknown_holes(view, params.hole_area)
+    if not params.potential_zones:
+        risk = core.risk_regions(grid, adversaries) if adversaries else np.zeros(grid.shape, bool)
+        return core.SafeMap(np.zeros(grid.shape, bool), risk, core.update_safe(grid, risk=risk))
     return core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
                          min_cluster_size=params.min_cluster_size)
 

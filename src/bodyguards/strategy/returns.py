@@ -50,6 +50,8 @@ class ReturnParams:
         max_meeting_candidates: most candidates ``p_com``, the operator's temporary goal
             included, >= 1.
         margin: a return must beat not returning by this much [s], >= 0.
+        potential_zones: the operator's safe maps have potential risk zones (off for the
+            N-PRZ baseline, whose operator ignores them).
     """
 
     risk_range: float = 3.0
@@ -60,6 +62,7 @@ class ReturnParams:
     max_robot_candidates: int = 8
     max_meeting_candidates: int = 8
     margin: float = 5.0
+    potential_zones: bool = True
 
     def __post_init__(self) -> None:
         for name in ("risk_range", "sample_step", "spacing"):
@@ -74,6 +77,12 @@ class ReturnParams:
             value = getattr(self, name)
             if not (_is_int(value) and value >= lowest):
                 raise ValueError(f"{name}: must be an integer >= {lowest}, got {value!r}")
+
+    def operator_params(self) -> OperatorParams:
+        """The operator strategy's parameters as the robots model them."""
+        return OperatorParams(risk_range=self.risk_range, sample_step=self.sample_step,
+                              min_cluster_size=self.min_cluster_size, hole_area=self.hole_area,
+                              potential_zones=self.potential_zones)
 
 
 @dataclass(frozen=True)
@@ -280,9 +289,7 @@ class _Estimate:
 def _estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal: Point,
               params: ReturnParams) -> _Estimate:
     """``M-bar`` of ``eq:map-update`` for ``view`` and the goal-side terms of ``chi``."""
-    safe = safe_operator_map(view, adversaries, OperatorParams(
-        risk_range=params.risk_range, sample_step=params.sample_step,
-        min_cluster_size=params.min_cluster_size, hole_area=params.hole_area)).grid
+    safe = safe_operator_map(view, adversaries, params.operator_params()).grid
     gx, gy = safe.cell_of(goal, "goal")
     fronts = core.frontiers(safe, min_cluster_size=params.min_cluster_size)
     reps = np.array([f.representative_cell for f in fronts], dtype=np.intp).reshape(-1, 2)
