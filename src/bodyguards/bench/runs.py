@@ -1,0 +1,155 @@
+"""One benchmark run: a mission, a method, a team size, a seed, parameter overrides -> one CSV row.
+
+:func:`run_task` is the unit of work of every experiment sweep. It is a pure top-level function of
+plain arguments (picklable, no shared state but a per-process mission cache), so the process pool
+and a Dask cluster run exactly the same code.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import time
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Dict, Mapping, Optional, Tuple
+
+WORLDS_DIR = Path(__file__).resolve().parents[3] / "worlds"
+
+KEY_COLUMNS = ("world", "method", "robots", "seed", "overrides")
+# Planner kinds the simulator times for every method; other kinds are strategy-specific.
+ENGINE_TIMINGS = ("robot_cycle", "operator")
+TIMING_STATS = ("p50", "p95", "calls")
+# Mission fields a sweep may override (see bodyguards.world.mission.Mission).
+OVERRIDABLE = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "detection_range", "comm_range",
+               "replan_period", "time_limit")
+
+RunKey = Tuple[str, str, int, int, str]
+
+
+def world_path(world: str) -> Path:
+    """The mission file of ``world``: a path to a mission YAML, or a name in the repository's ``worlds/``."""
+    if world.endswith((".yaml", ".yml")):
+        return Path(world).expanduser().resolve()
+    return WORLDS_DIR / f"{world}.yaml"
+
+
+def world_label(world: str) -> str:
+    """The name a world goes by in tables and CSV files: the mission file's stem."""
+    return world_path(world).stem
+
+
+def overrides_text(overrides: Optional[Mapping[str, float]]) -> str:
+    """Canonical JSON of parameter overrides (``""`` for none), the ``overrides`` column."""
+    if not overrides:
+        return ""
+    return json.dumps({k: float(v) for k, v in sorted(overrides.items())}, sort_keys=True)
+
+
+def run_key(world: str, method: str, robots: int, seed: int, overrides: Optional[Mapping[str, float]]) -> RunKey:
+    """What identifies a run in ``runs.csv`` (resume skips runs whose key is already there)."""
+    return (world_label(world), method, int(robots), int(seed), overrides_text(overrides))
+
+
+def row_key(row: Mapping[str, Any]) -> RunKey:
+    """The :func:`run_key` of a row read back from ``runs.csv``."""
+    overrides = row.get("overrides")
+    text = overrides_text(overrides) if isinstance(overrides, dict) else (overrides or "")
+    return (str(row["world"]), str(row["method"]), int(row["robots"]), int(row["seed"]), text)
+
+
+def is_success(row: Mapping[str, Any]) -> bool:
+    """A run succeeds when the operator reached the goal with zero safety violations."""
+    return row.get("status") == "reached" and int(row.get("safety_violations") or 0) == 0
+
+
+@lru_cache(maxsize=16)
+def _mission(path: str):
+    from bodyguards.world.mission import load_mission
+
+    return load_mission(path)
+
+
+def _strategy(method: str):
+    from bodyguards.sim.command import METHODS
+
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r} (known: {', '.join(sorted(METHODS))})")
+    return METHODS[method]()
+
+
+def run_task(world: str, method: str, robots: int, seed: int,
+             overrides: Optional[Mapping[str, float]] = None) -> Dict[str, Any]:
+    """Runs one mission to its end (goal, unreachable, or the mission's own ``time_limit``).
+
+    Args:
+        world: a mission YAML path, or the name of one in ``worlds/`` (``office``, ``cave``, ...).
+        method: a name in :data:`bodyguards.sim.command.METHODS`.
+        robots: team size.
+        seed: jitter seed of adversaries and robot starts.
+        overrides: mission fields to replace (``robot_speed``, ``operator_speed``, ``comm_range``, ...).
+
+    Returns:
+        The run's row: key columns, ``success``, then every ``summary.json`` field, flattened.
+
+    Raises:
+        ValueError: unknown method or override, or a mission the simulator rejects.
+    """
+    from bodyguards.sim.metrics import summary
+    from bodyguards.sim.runner import build_simulation
+
+    overrides = dict(overrides or {})
+    unknown = sorted(set(overrides) - set(OVERRIDABLE))
+    if unknown:
+        raise ValueError(f"cannot override {', '.join(unknown)} (allowed: {', '.join(OVERRIDABLE)})")
+    bad = sorted(k for k, v in overrides.items() if not float(v) > 0)
+    if bad:
+        raise ValueError(f"overrides must be > 0: {', '.join(f'{k}={overrides[k]}' for k in bad)}")
+    mission = _mission(str(world_path(world)))
+    if overrides:
+        mission = dataclasses.replace(mission, **{k: float(v) for k, v in overrides.items()})
+    sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots)
+    t0 = time.perf_counter()
+    sim.run()
+    result = summary(sim, time.perf_counter() - t0)
+    row: Dict[str, Any] = dict(zip(KEY_COLUMNS, run_key(world, method, robots, seed, overrides)))
+    row["success"] = int(is_success(result))
+    row.update(flatten_summary(result))
+    return row
+
+
+def flatten_summary(result: Mapping[str, Any]) -> Dict[str, Any]:
+    """``summary.json`` as flat CSV cells.
+
+    ``method`` (the strategy's own name) becomes ``strategy`` and ``robots`` is dropped (the key
+    columns hold both). ``planning_ms`` becomes ``planning_ms_<kind>_<p50|p95|calls>`` for the
+    planner kinds the simulator times for every method, and JSON in ``planning_ms_other`` for the
+    strategy-specific kinds, so every method has the same columns. Other lists and dicts are JSON.
+    """
+    flat: Dict[str, Any] = {}
+    for name, value in result.items():
+        if name == "robots":
+            continue
+        if name == "method":
+            flat["strategy"] = value
+        elif name == "planning_ms":
+            flat.update(_flatten_timings(value))
+        elif isinstance(value, (list, tuple, dict)):
+            flat[name] = json.dumps(value, sort_keys=True)
+        elif isinstance(value, float) and not math.isfinite(value):
+            flat[name] = repr(value)
+        else:
+            flat[name] = value
+    return flat
+
+
+def _flatten_timings(timings: Mapping[str, Mapping[str, float]]) -> Dict[str, Any]:
+    flat: Dict[str, Any] = {}
+    for kind in ENGINE_TIMINGS:
+        stats = timings.get(kind, {})
+        for stat in TIMING_STATS:
+            flat[f"planning_ms_{kind}_{stat}"] = stats.get(stat)
+    other = {k: v for k, v in timings.items() if k not in ENGINE_TIMINGS}
+    flat["planning_ms_other"] = json.dumps(other, sort_keys=True)
+    return flat

@@ -1,0 +1,150 @@
+"""``bodyguards bench table1``: the paper's Table I (tab:comparison) on the embedded simulator.
+
+Every method runs every world with each team size (Case1: 1 robot, Case2: 2 robots) and every
+seed. ``DIR/runs.csv`` holds one row per run (resumable); ``DIR/table1.md`` is laid out like
+Table I: find time, reach time and operator distance per case (mean over successful runs, ``--``
+where none succeeded), plus success and safety-violation columns, best per scenario in bold.
+"""
+
+from __future__ import annotations
+
+import statistics
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from bodyguards.bench.runs import is_success, row_key, world_label
+from bodyguards.bench.runs_csv import RunsFile
+from bodyguards.bench.sweep import RunSpec, format_report, plural, sweep_command, sweep_status
+
+TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "ttc", "nprz")
+DISPLAY_NAMES = {"bodyguards": "Ours", "tare": "TARE", "poi": "POI", "fsmp": "FSMP", "etc": "ETC", "ttc": "TTC",
+                 "nprz": "N-PRZ"}
+# (summary field, column title, digits): means over successful runs, smaller is better.
+METRICS = (("find_time_s", "Find T. (s)", 0), ("reach_time_s", "Reach T. (s)", 0),
+           ("operator_distance_m", "Op. Dist. (m)", 0))
+
+
+@dataclass(frozen=True)
+class CellStats:
+    """One method's runs on one world with one team size.
+
+    Attributes:
+        runs: runs recorded.
+        successes: runs that reached the goal with zero safety violations.
+        means: metric field -> mean over successful runs (absent when none succeeded).
+        violations: mean safety violations per run (None without runs).
+    """
+
+    runs: int
+    successes: int
+    means: Mapping[str, float]
+    violations: Optional[float]
+
+
+def table1_specs(worlds: Sequence[str], methods: Sequence[str], robots: Sequence[int], seeds: int) -> List[RunSpec]:
+    """Every run of the table: worlds x team sizes x methods x seeds ``0..seeds-1``."""
+    return [RunSpec.make(w, m, r, s) for w in worlds for r in robots for m in methods for s in range(seeds)]
+
+
+def cell_stats(rows: Sequence[Mapping[str, Any]]) -> CellStats:
+    """Success count, metric means over successful runs and mean violations of ``rows``."""
+    good = [row for row in rows if is_success(row)]
+    means = {}
+    for name, _, _ in METRICS:
+        values = [float(row[name]) for row in good if row.get(name) is not None]
+        if values:
+            means[name] = statistics.fmean(values)
+    violations = statistics.fmean(float(row.get("safety_violations") or 0) for row in rows) if rows else None
+    return CellStats(len(rows), len(good), means, violations)
+
+
+def table1_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec]) -> str:
+    """Table I in Markdown from the ``runs.csv`` rows of ``specs`` (other rows are ignored)."""
+    wanted = {spec.key() for spec in specs}
+    worlds = _unique(world_label(spec.world) for spec in specs)
+    methods = _unique(spec.method for spec in specs)
+    teams = sorted({spec.robots for spec in specs})
+    seeds = len({spec.seed for spec in specs})
+    groups: Dict[Tuple[str, str, int], List[Mapping[str, Any]]] = {}
+    for row in rows:
+        key = row_key(row)
+        if key in wanted:
+            groups.setdefault(key[:3], []).append(row)
+    cases = [f"Case{i + 1}" for i in range(len(teams))]
+    header = ["Scenario", "Method"]
+    header += [f"{title} {case}" for _, title, _ in METRICS for case in cases]
+    header += [f"Success {case}" for case in cases] + [f"Safety viol. {case}" for case in cases]
+    lines = [f"# Table I: comparison of methods (mean over successful runs, {plural(seeds, 'seed')})", "",
+             "| " + " | ".join(header) + " |", "|" + "|".join(["---"] * 2 + ["---:"] * (len(header) - 2)) + "|"]
+    for world in worlds:
+        stats = {(m, r): cell_stats(groups.get((world, m, r), [])) for m in methods for r in teams}
+        columns = _columns(stats, methods, teams)
+        for i, method in enumerate(methods):
+            scenario = f"**{world.replace('_', ' ').title()}**" if i == 0 else ""
+            lines.append("| " + " | ".join([scenario, DISPLAY_NAMES.get(method, method)] + [c[i] for c in columns])
+                         + " |")
+    legend = ", ".join(f"{case}: {plural(n, 'robot')}" for case, n in zip(cases, teams))
+    lines += ["", f"{legend}. Success: successful runs / runs (the operator reached the goal with zero safety "
+              "violations). Safety viol.: mean per run of entries into a true risk region or outside the "
+              "operator's known free space. `--`: no successful run. Best value per scenario and column in bold."]
+    return "\n".join(lines) + "\n"
+
+
+def _unique(items) -> List:
+    return list(dict.fromkeys(items))
+
+
+def _columns(stats: Mapping[Tuple[str, int], CellStats], methods: Sequence[str],
+             teams: Sequence[int]) -> List[List[str]]:
+    columns = []
+    for name, _, digits in METRICS:
+        for r in teams:
+            values = [_round(stats[m, r].means.get(name), digits) for m in methods]
+            columns.append(_bold_best(values, [_fmt(v, digits) for v in values], min))
+    for r in teams:
+        rates = [stats[m, r].successes / stats[m, r].runs if stats[m, r].runs else None for m in methods]
+        texts = [f"{stats[m, r].successes}/{stats[m, r].runs}" for m in methods]
+        columns.append(_bold_best(rates, texts, max))
+    for r in teams:
+        values = [_round(stats[m, r].violations, 1) for m in methods]
+        columns.append(_bold_best(values, [_fmt(v, 1) for v in values], min))
+    return columns
+
+
+def _round(value: Optional[float], digits: int) -> Optional[float]:
+    return None if value is None else round(value, digits)
+
+
+def _fmt(value: Optional[float], digits: int) -> str:
+    return "--" if value is None else f"{value:.{digits}f}"
+
+
+def _bold_best(values: Sequence[Optional[float]], texts: Sequence[str], best: Callable) -> List[str]:
+    """``texts``, in bold where the value equals the ``best`` of the values; ``--`` where it is None."""
+    present = [v for v in values if v is not None]
+    top = best(present) if present else None
+    return ["--" if v is None else (f"**{t}**" if v == top else t) for v, t in zip(values, texts)]
+
+
+def main(args) -> int:
+    """Runs (or resumes) the Table I sweep, then writes ``runs.csv`` and ``table1.md``."""
+    from bodyguards.bench.options import check_methods, check_worlds
+
+    methods = check_methods(args.methods)
+    worlds = check_worlds(args.worlds)
+    if methods is None or worlds is None:
+        return 2
+    specs = table1_specs(worlds, methods, args.robots, args.seeds)
+    out = Path(args.out)
+    runs = RunsFile(out / "runs.csv")
+    report = sweep_command(specs, runs, args.workers, args.scheduler)
+    if report is None:
+        return 1
+    table = table1_markdown(runs.load(), specs)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table1.md").write_text(table)
+    print(table)
+    print(format_report(report))
+    print(f"wrote {runs.path}\nwrote {out / 'table1.md'}")
+    return sweep_status(report)
