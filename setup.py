@@ -8,7 +8,10 @@ setup(
         packages=[
             "bodyguards",
             "bodyguards.bench",
+            "bodyguards.graph",
+            "bodyguards.platform",
             "bodyguards.record",
+            "bodyguards.ros",
             "bodyguards.sim",
             "bodyguards.strategy",
             "bodyguards.viz",

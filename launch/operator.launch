@@ -1,0 +1,34 @@
+<?xml version="1.0"?>
+<!-- The operator's tablet on hardware: operator_node (its map only from delivered packets,
+     the safe path for the human to follow), its place in the world frame, its own comm relay
+     in hardware mode, and optionally RViz as the operator's screen. The tablet's
+     localisation publishes operator/pose (geometry_msgs/PoseStamped).
+       roslaunch bodyguards operator.launch x:=0 y:=0 rviz:=true -->
+<launch>
+  <arg name="x" default="0.0" doc="initial pose in the world frame [m]"/>
+  <arg name="y" default="0.0" doc="initial pose in the world frame [m]"/>
+  <arg name="yaw" default="0.0" doc="initial heading in the world frame [rad]"/>
+  <arg name="agents" default="[operator, robot_0, robot_1]" doc="the whole team"/>
+  <arg name="mission" default="$(find bodyguards)/config/mission.yaml" doc="the mission briefing (goal, speeds, ranges)"/>
+  <arg name="method" default="bodyguards"/>
+  <arg name="relay" default="true" doc="run the operator's comm relay (hardware mode)"/>
+  <arg name="quality_threshold" default="-75.0" doc="eq:com's c, in the radio's units (e.g. dBm)"/>
+  <arg name="rviz" default="false" doc="show config/bodyguards.rviz (needs rviz installed)"/>
+
+  <rosparam command="load" file="$(arg mission)" ns="/mission"/>
+  <group ns="operator">
+    <node pkg="bodyguards" type="operator_node" name="operator_node" output="screen">
+      <rosparam command="load" file="$(find bodyguards)/config/operator.yaml"/>
+      <param name="method" value="$(arg method)"/>
+      <rosparam param="initial_pose" subst_value="true">[$(arg x), $(arg y), $(arg yaw)]</rosparam>
+    </node>
+    <node if="$(arg relay)" pkg="bodyguards" type="comm_relay" name="comm_relay" output="log">
+      <rosparam command="load" file="$(find bodyguards)/config/comm_relay.yaml"/>
+      <param name="mode" value="hardware"/>
+      <param name="quality_threshold" value="$(arg quality_threshold)"/>
+      <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
+      <rosparam param="receivers">[operator]</rosparam>
+    </node>
+  </group>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find bodyguards)/config/bodyguards.rviz"/>
+</launch>

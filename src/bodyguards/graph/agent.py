@@ -1,0 +1,262 @@
+"""One agent's side of the ROS graph, without ROS: its knowledge, plan and packets.
+
+A robot node or the operator node holds one :class:`AgentRuntime` and feeds it what arrives
+(its own SLAM map and detections, its pose, packets the relay delivered); the runtime calls
+the same strategy as the embedded simulator, on the same :class:`AgentView`, with the time as
+an argument, and says which packet to send when.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from bodyguards import core
+from bodyguards.graph.following import remaining
+from bodyguards.graph.frames import GridGeometry, Pose2D, union_geometry, warp
+from bodyguards.graph.packets import (
+    OPERATOR,
+    AdversaryIds,
+    Packet,
+    PacketError,
+    apply_packet,
+    packet_of,
+    reframe_knowledge,
+    robot_index,
+)
+from bodyguards.sim.knowledge import Knowledge
+from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
+
+
+@dataclass(frozen=True)
+class RuntimeConfig:
+    """Timing of an agent's loop.
+
+    Attributes:
+        plan_period: a robot's planning period [s] (the operator replans every
+            ``MissionParams.replan_period``); a robot without waypoints plans at every tick.
+        packet_period: [s] between the agent's packets to whoever is in contact.
+        contact_timeout: an agent heard from within this [s] is in contact.
+        event_gap: a contact after this long [s] apart is a new meeting: both robots replan.
+        waypoint_tolerance: a plan's last waypoint is done within this [m].
+        sense_step: recompute the cleared cells after moving this far [m].
+    """
+
+    plan_period: float = 2.0
+    packet_period: float = 2.0
+    contact_timeout: float = 3.0
+    event_gap: float = 10.0
+    waypoint_tolerance: float = 0.05
+    sense_step: float = 0.05
+
+    def __post_init__(self) -> None:
+        for name in ("plan_period", "packet_period", "contact_timeout", "waypoint_tolerance", "sense_step"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
+        if not self.event_gap >= 0:
+            raise ValueError(f"event_gap: must be >= 0, got {self.event_gap}")
+
+
+def _unknown(geometry: GridGeometry, occupied_threshold: int) -> Knowledge:
+    data = np.full(geometry.shape, core.UNKNOWN, dtype=np.int8)
+    grid = core.GridMap(data, geometry.resolution, geometry.origin, occupied_threshold)
+    return Knowledge(grid, np.full(geometry.shape, -np.inf), np.zeros(geometry.shape, bool))
+
+
+class AgentRuntime:
+    """An agent's state between messages.
+
+    Args:
+        name: "robot_<i>" or "operator".
+        params: mission parameters, with the goal in this agent's frame.
+        strategy: the method (the same object the embedded simulator calls).
+        config: loop timing.
+        frame: the agent's map frame; packets in any other frame are malformed.
+    """
+
+    def __init__(self, name: str, params: MissionParams, strategy: Strategy,
+                 config: Optional[RuntimeConfig] = None, frame: str = ""):
+        self.name = name
+        self.index = robot_index(name)
+        self.params = params
+        self.strategy = strategy
+        self.config = config or RuntimeConfig()
+        self.frame = frame
+        self.view: Optional[AgentView] = None
+        self.position: Optional[core.Point] = None
+        self.ids = AdversaryIds()
+        self.timings: Dict[str, List[float]] = {}
+        self._seq = 0
+        self._next_plan = -math.inf
+        self._next_packet = -math.inf
+        self._heard: Dict[str, float] = {}
+        self._cleared_at: Optional[core.Point] = None
+        self._since_map: List[core.Point] = []  # poses since the last own map: cleared again with it
+
+    @property
+    def is_operator(self) -> bool:
+        """True for the operator."""
+        return self.index < 0
+
+    # ---- geometry ---------------------------------------------------------------------
+    def _ensure(self, geometry: GridGeometry, occupied_threshold: int = 50) -> None:
+        """Makes the knowledge cover ``geometry`` (created on first use, grown on need)."""
+        if self.view is None:
+            position = self.position if self.position is not None else tuple(geometry.corners().mean(axis=0))
+            self.view = AgentView(self.name, self.index, position, _unknown(geometry, occupied_threshold),
+                                  self.params)
+            return
+        current = GridGeometry.of(self.view.knowledge.grid)
+        grown = union_geometry(current, geometry)
+        if grown.same_as(current):
+            return
+        self.view.knowledge = reframe_knowledge(self.view.knowledge, grown)
+        for key, value in list(self.view.memory.items()):
+            if isinstance(value, core.GridMap):  # strategies' cached views follow the map
+                data = warp(value.data, GridGeometry.of(value), Pose2D(), grown, core.UNKNOWN)
+                self.view.memory[key] = core.GridMap(data, grown.resolution, grown.origin, value.occupied_threshold)
+
+    # ---- inputs -------------------------------------------------------------------------
+    def set_pose(self, position: core.Point) -> None:
+        """The agent's position [m] in its frame: trims the plan, and a robot clears what it sees."""
+        self.position = position
+        view = self.view
+        if view is None:
+            return
+        view.position = position
+        rest = remaining(view.plan.waypoints, position, self.config.waypoint_tolerance)
+        if len(rest) != len(view.plan.waypoints):
+            view.plan = replace(view.plan, waypoints=rest)
+        if not self.is_operator:
+            self._clear()
+
+    def _clear(self, force: bool = False) -> None:
+        """Marks the cells in sight within detection range of the robot's own map as cleared.
+
+        Unknown cells block sight here, so only cells the robot's own sensor could see count.
+        """
+        view = self.view
+        position = self.position
+        if view is None or position is None or not view.knowledge.grid.contains(position):
+            return
+        moved = math.inf if self._cleared_at is None else math.dist(self._cleared_at, position)
+        if not force and moved < self.config.sense_step:
+            return
+        self._cleared_at = position
+        self._since_map.append(position)
+        self._clear_from([position])
+
+    def _clear_from(self, positions: List[core.Point]) -> None:
+        knowledge = self.view.knowledge
+        grid = knowledge.grid
+        blocking = grid.data.copy()
+        blocking[blocking < 0] = core.OCCUPIED
+        blocking_grid = grid.with_data(blocking)
+        radius = min(self.params.detection_range, self.params.sensor_range)
+        seen = np.zeros(grid.shape, bool)
+        for p in positions:
+            if grid.contains(p):
+                seen |= core.reveal(blocking_grid, p, radius)
+        seen &= grid.data >= 0
+        if (seen & ~knowledge.cleared).any():
+            knowledge.cleared |= seen
+            knowledge.version += 1
+
+    def own_map(self, grid: core.GridMap, t: float) -> int:
+        """A robot's own map (its SLAM output) at time ``t`` [s]; returns newly known cells."""
+        self._ensure(GridGeometry.of(grid), grid.occupied_threshold)
+        knowledge = self.view.knowledge
+        geometry = GridGeometry.of(knowledge.grid)
+        data = warp(grid.data, GridGeometry.of(grid), Pose2D(), geometry, core.UNKNOWN)
+        new = knowledge.observe(knowledge.grid.with_data(data), data >= 0, t)
+        # The map may lag the pose: what the robot passed since the last map is seen in this one.
+        recent, self._since_map = self._since_map[-8:], []
+        if self.position is not None:
+            recent.append(self.position)
+        self._clear_from(recent)
+        return new
+
+    def detections(self, adversaries: Dict[str, core.Adversary], t: float) -> None:
+        """Adversaries the robot's own detector reports at time ``t`` [s], by name."""
+        if self.view is None:
+            return
+        for name, adversary in adversaries.items():
+            self.view.knowledge.learn_adversary(self.ids.key(name), adversary, t)
+
+    def receive(self, packet: Packet, t: float) -> int:
+        """A packet the relay delivered at time ``t`` [s]; returns how much the knowledge changed.
+
+        Raises:
+            PacketError: when the packet is malformed or not meant for this agent; nothing
+                is changed then.
+        """
+        packet.validate()
+        if packet.sender == self.name:
+            raise PacketError(f"sender: {packet.sender!r} is this agent itself")
+        if packet.receiver and packet.receiver != self.name:
+            raise PacketError(f"receiver: {packet.receiver!r}, not {self.name!r}")
+        if self.frame and packet.frame != self.frame:
+            raise PacketError(f"frame: {packet.frame!r}, expected {self.frame!r} (the relay delivers in mine)")
+        if packet.grid is not None:
+            self._ensure(GridGeometry.of(packet.grid), packet.grid.occupied_threshold)
+        if self.view is None:
+            return 0  # no map anywhere yet: nothing to merge into
+        previous = self._heard.get(packet.sender, -math.inf)
+        self._heard[packet.sender] = t
+        changed = apply_packet(self.view, packet, self.ids)
+        if t - previous > self.config.contact_timeout:
+            self._next_packet = min(self._next_packet, t)  # a new contact: answer at once
+        if self.is_operator and changed:
+            self._next_plan = t  # new information: replan now
+        elif not self.is_operator and packet.sender != OPERATOR and t - previous > self.config.event_gap:
+            self._next_plan = t  # a meeting: both plan now, from the same knowledge
+        return changed
+
+    def navigation_failed(self) -> None:
+        """The navigation stack gave up on the current plan: plan again at the next tick."""
+        if self.view is not None:
+            self.view.plan = replace(self.view.plan, waypoints=())
+            self._next_plan = -math.inf
+
+    # ---- outputs ------------------------------------------------------------------------
+    def contacts(self, t: float) -> set:
+        """Agents heard from within ``contact_timeout`` of ``t``."""
+        return {name for name, when in self._heard.items() if t - when <= self.config.contact_timeout}
+
+    def plan(self, t: float) -> Optional[Plan]:
+        """Runs the strategy if due at time ``t`` [s]; returns the plan if it changed."""
+        view = self.view
+        if view is None or self.position is None or not view.knowledge.grid.contains(self.position):
+            return None
+        due = t >= self._next_plan or (not self.is_operator and not view.plan.waypoints)
+        if not due:
+            return None
+        view.position = self.position
+        view.contacts = self.contacts(t)
+        t0 = time.perf_counter()
+        planner = self.strategy.plan_operator if self.is_operator else self.strategy.plan_robot
+        plan = planner(t, view)
+        kind = "operator" if self.is_operator else "robot_cycle"
+        self.timings.setdefault(kind, []).append((time.perf_counter() - t0) * 1e3)
+        for name, samples in view.memory.pop("timings", {}).items():
+            self.timings.setdefault(name, []).extend(samples)
+        self._next_plan = t + (self.params.replan_period if self.is_operator else self.config.plan_period)
+        changed = plan != view.plan
+        view.plan = plan
+        return plan if changed else None
+
+    def outgoing(self, t: float) -> Optional[Packet]:
+        """The packet to send at time ``t`` [s], if one is due."""
+        if t < self._next_packet or self.position is None:
+            return None
+        self._next_packet = t + self.config.packet_period
+        self._seq += 1
+        if self.view is None:
+            news = OperatorNews(t, self.position, Plan((), "wait")) if self.is_operator else None
+            return Packet(self.name, "", self._seq, t, self.frame, self.position, operator_news=news)
+        self.view.position = self.position
+        return packet_of(self.view, t, self._seq, self.frame, self.ids)

@@ -1,0 +1,187 @@
+"""operator_node: the operator's side (the paper's tablet), ``alg:online`` for the operator.
+
+Keeps the operator's map from delivered packets only (``eq:com``: the operator learns only
+from robots), plans with the operator strategy (``eq:map-update``, ``eq:temporary-h-goal``,
+``eq:operator-plan``) and publishes what the operator's screen shows: its map, the safe map,
+the potential risk zones, the temporary goal, the safe path and markers. In simulation the
+sim node walks the simulated operator along the safe path; on hardware the human follows it.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import traceback
+from dataclasses import dataclass
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PointStamped, PoseStamped
+from nav_msgs.msg import OccupancyGrid, Path
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from bodyguards.graph import briefing
+from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
+from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.packets import PacketError
+from bodyguards.msg import InfoPacket
+from bodyguards.ros import convert, markers, params
+from bodyguards.ros.robot_node import caller
+from bodyguards.sim.command import METHODS
+from bodyguards.strategy.operator import OperatorParams, safe_operator_map
+
+
+@dataclass(frozen=True)
+class OperatorNodeParams:
+    """The node's parameters (README: operator_node)."""
+
+    map_frame: str
+    world_frame: str
+    initial_pose: list
+    method: str
+    tick: float
+    startup_timeout: float
+    runtime: RuntimeConfig
+
+
+def read_params() -> OperatorNodeParams:
+    """All of the node's parameters, checked."""
+    return OperatorNodeParams(
+        map_frame=params.get("map_frame", "operator/map", str),
+        world_frame=params.get("world_frame", "world", str),
+        initial_pose=params.initial_pose(params.get("initial_pose", [], list)),
+        method=params.get("method", "bodyguards", str, choices=tuple(METHODS)),
+        tick=params.get("tick", 0.5, float, minimum=0.01),
+        startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
+        runtime=RuntimeConfig(
+            packet_period=params.get("packet_period", 2.0, float, minimum=0.01),
+            contact_timeout=params.get("contact_timeout", 3.0, float, minimum=0.01),
+        ),
+    )
+
+
+class OperatorNode:
+    """The node: delivered packets and the operator's pose feed an :class:`AgentRuntime`."""
+
+    def __init__(self, p: OperatorNodeParams):
+        self.p = p
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.tf_static = params.publish_initial_pose(p.initial_pose, p.world_frame, p.map_frame)
+        mission = params.wait_for_briefing(p.startup_timeout)
+        map_from_world = params.wait_lookup(self.buffer, p.map_frame, p.world_frame, p.startup_timeout)
+        local = briefing.in_frame(mission, map_from_world.apply(mission.goal))
+        strategy = METHODS[p.method]()
+        self.runtime = AgentRuntime("operator", local, strategy, p.runtime, frame=p.map_frame)
+        self.safety_params = getattr(strategy, "operator_params", OperatorParams())
+        self.lock = threading.Lock()
+        self._version = -1
+        latched = {"queue_size": 1, "latch": True}
+        self.pub_map = rospy.Publisher("map", OccupancyGrid, **latched)
+        self.pub_safe = rospy.Publisher("safe_map", OccupancyGrid, **latched)
+        self.pub_zones = rospy.Publisher("potential_risk_zones", OccupancyGrid, **latched)
+        self.pub_goal = rospy.Publisher("temporary_goal", PointStamped, **latched)
+        self.pub_path = rospy.Publisher("safe_path", Path, **latched)
+        self.pub_mode = rospy.Publisher("mode", String, **latched)
+        self.pub_markers = rospy.Publisher("markers", MarkerArray, **latched)
+        self.pub_packets = rospy.Publisher("packets_out", InfoPacket, queue_size=4)
+        self.packet_topic = rospy.resolve_name("packets_in")
+        rospy.Subscriber("pose", PoseStamped, self.on_pose, queue_size=1)
+        rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
+        rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
+                      *local.goal)
+
+    def on_pose(self, msg: PoseStamped) -> None:
+        """Where the operator is (the tablet's localisation, or the sim node)."""
+        frame = msg.header.frame_id or self.p.map_frame
+        pose = params.lookup(self.buffer, self.p.map_frame, frame) if frame != self.p.map_frame else Pose2D()
+        position = convert.xy(msg.pose.position)
+        if pose is None or not all(math.isfinite(v) for v in position):
+            rospy.logwarn("%s: unusable pose from %s (frame %r); ignored", rospy.resolve_name("pose"), caller(msg),
+                          frame)
+            return
+        with self.lock:
+            self.runtime.set_pose(pose.apply(position))
+
+    def on_packet(self, msg: InfoPacket) -> None:
+        """A packet the relay delivered; a malformed one is logged and dropped."""
+        try:
+            packet = convert.packet_of(msg)
+            with self.lock:
+                self.runtime.receive(packet, rospy.get_time())
+        except (PacketError, ValueError) as err:
+            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d): %s; dropped", self.packet_topic,
+                          caller(msg), msg.sender, msg.seq, err)
+
+    def tick(self, event=None) -> None:
+        """One turn: plan when due, publish, send."""
+        try:
+            self._tick(rospy.get_time())
+        except Exception:  # the operator's screen must keep running
+            rospy.logerr("operator: error in the planning loop:\n%s", traceback.format_exc())
+
+    def _tick(self, t: float) -> None:
+        with self.lock:
+            view = self.runtime.view
+            if view is not None and view.knowledge.version != self._version:
+                self._version = view.knowledge.version
+                self._publish_maps(t)  # before the path that may lead into the new space
+            new_plan = self.runtime.plan(t)
+            if new_plan is not None:
+                self._publish_plan(t)
+            if view is not None:
+                self.pub_markers.publish(self._markers(t))
+            packet = self.runtime.outgoing(t)
+        if packet is not None:
+            self.pub_packets.publish(convert.packet_msg(packet))
+
+    def _publish_maps(self, t: float) -> None:
+        knowledge = self.runtime.view.knowledge
+        frame = self.p.map_frame
+        self.pub_map.publish(convert.grid_msg(knowledge.grid, frame, t))
+        safe = safe_operator_map(knowledge.risk_view(), knowledge.adversary_list(), self.safety_params)
+        self.pub_safe.publish(convert.grid_msg(safe.grid, frame, t))
+        zones = np.where(safe.zones.astype(bool), np.int8(100), np.int8(0)).astype(np.int8)
+        zones[safe.risk.astype(bool)] = 100
+        self.pub_zones.publish(convert.grid_msg(knowledge.grid, frame, t, zones))
+
+    def _publish_plan(self, t: float) -> None:
+        plan = self.runtime.view.plan
+        frame = self.p.map_frame
+        self.pub_path.publish(convert.path_msg(plan.waypoints, frame, t))
+        self.pub_mode.publish(String(plan.mode))
+        if plan.target is not None:
+            goal = PointStamped(point=convert.point_msg(plan.target))
+            goal.header.frame_id = frame
+            goal.header.stamp = convert.stamp_of(t)
+            self.pub_goal.publish(goal)
+
+    def _markers(self, t: float) -> MarkerArray:
+        view = self.runtime.view
+        frame = self.p.map_frame
+        out = markers.risk_discs(view.knowledge.adversary_list(), frame, t)
+        out.append(markers.points("goal", [view.params.goal], frame, t, (1.0, 0.85, 0.0, 1.0), size=0.6))
+        if view.plan.target is not None:
+            out.append(markers.points("temporary_goal", [view.plan.target], frame, t, markers.GREEN, size=0.5))
+        out.append(markers.line("safe_path", [view.position, *view.plan.waypoints], frame, t, markers.GREEN,
+                                width=0.12))
+        out.append(markers.label("mode", f"operator: {view.plan.mode}", view.position, frame, t))
+        return markers.array(out, frame)
+
+
+def main() -> int:
+    """Entry point of ``scripts/operator_node``."""
+    rospy.init_node("operator_node")
+    try:
+        OperatorNode(read_params())
+    except params.ParamError as err:
+        rospy.logfatal("operator_node: %s", err)
+        return 1
+    except rospy.ROSInterruptException:
+        return 0
+    rospy.spin()
+    return 0
+

@@ -1,0 +1,124 @@
+"""Reading parameters, the mission briefing and frames (each node reads its own in one place)."""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, Optional
+
+import rospy
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+
+from bodyguards.graph import briefing
+from bodyguards.graph.frames import Pose2D
+from bodyguards.ros.convert import pose2d_of_transform, yaw_quaternion
+from bodyguards.sim.strategy_api import MissionParams
+
+BRIEFING_NS = "/mission"
+
+
+class ParamError(ValueError):
+    """A parameter with a wrong type or value; the message names it."""
+
+
+def get(name: str, default: Any, kind: type = float, minimum: Optional[float] = None,
+        choices: Optional[tuple] = None) -> Any:
+    """The private parameter ``~name`` (``default`` if unset), checked.
+
+    Raises:
+        ParamError: naming the parameter when it has the wrong type or is out of range.
+    """
+    value = rospy.get_param("~" + name, default)
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParamError(f"~{name}: expected a number, got {value!r}")
+        value = float(value)
+        if math.isnan(value):
+            raise ParamError(f"~{name}: NaN")
+    elif kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParamError(f"~{name}: expected a whole number, got {value!r}")
+    elif kind is bool:
+        if not isinstance(value, bool):
+            raise ParamError(f"~{name}: expected true or false, got {value!r}")
+    elif kind is str:
+        if not isinstance(value, str):
+            raise ParamError(f"~{name}: expected a string, got {value!r}")
+    elif kind is list:
+        if not isinstance(value, (list, tuple)):
+            raise ParamError(f"~{name}: expected a list, got {value!r}")
+        value = list(value)
+    if minimum is not None and value < minimum:
+        raise ParamError(f"~{name}: must be >= {minimum}, got {value!r}")
+    if choices is not None and value not in choices:
+        raise ParamError(f"~{name}: expected one of {', '.join(map(str, choices))}, got {value!r}")
+    return value
+
+
+def wait_for_briefing(timeout: float) -> MissionParams:
+    """The mission briefing from ``/mission`` (goal in the world frame), waiting up to ``timeout`` [s wall]."""
+    deadline = time.monotonic() + timeout
+    while not rospy.is_shutdown():
+        if rospy.has_param(BRIEFING_NS + "/goal"):
+            values = rospy.get_param(BRIEFING_NS)
+            try:
+                return briefing.from_dict(values)
+            except ValueError as err:
+                raise ParamError(f"{BRIEFING_NS}/{err}") from None
+        if time.monotonic() > deadline:
+            raise ParamError(f"{BRIEFING_NS}: no mission briefing after {timeout:g} s (is sim_node or a "
+                             "mission config loaded?)")
+        time.sleep(0.1)
+    raise rospy.ROSInterruptException("shutdown while waiting for the mission briefing")
+
+
+def lookup(buffer: tf2_ros.Buffer, target: str, source: str, timeout: float = 0.0) -> Optional[Pose2D]:
+    """The ``source`` frame in ``target`` as a :class:`Pose2D`, latest available; None if unknown."""
+    try:
+        transform = buffer.lookup_transform(target, source, rospy.Time(0), rospy.Duration(timeout))
+    except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+        return None
+    return pose2d_of_transform(transform.transform)
+
+
+def wait_lookup(buffer: tf2_ros.Buffer, target: str, source: str, timeout: float) -> Pose2D:
+    """Like :func:`lookup`, waiting up to ``timeout`` [s wall] for the transform."""
+    deadline = time.monotonic() + timeout
+    while not rospy.is_shutdown():
+        pose = lookup(buffer, target, source)
+        if pose is not None:
+            return pose
+        if time.monotonic() > deadline:
+            raise ParamError(f"tf: no transform from {source!r} to {target!r} after {timeout:g} s")
+        time.sleep(0.05)
+    raise rospy.ROSInterruptException("shutdown while waiting for tf")
+
+
+def initial_pose(value: list) -> list:
+    """``~initial_pose``: ``[]`` or ``[x, y, yaw]`` ([m], [m], [rad]) in the world frame."""
+    if not value:
+        return []
+    if len(value) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                                  for v in value):
+        raise ParamError(f"~initial_pose: expected [] or [x, y, yaw] in m, m, rad, got {value!r}")
+    return [float(v) for v in value]
+
+
+def publish_initial_pose(pose: list, world_frame: str, map_frame: str) -> Optional[tf2_ros.StaticTransformBroadcaster]:
+    """Places ``map_frame`` in ``world_frame`` at ``pose`` on ``/tf_static`` (nothing if ``pose`` is empty).
+
+    On hardware this is how an agent's frame is related to the others' (known initial
+    poses); in simulation the sim node does it.
+    """
+    if not pose:
+        return None
+    msg = TransformStamped()
+    msg.header.stamp = rospy.Time.now()
+    msg.header.frame_id = world_frame
+    msg.child_frame_id = map_frame
+    msg.transform.translation.x, msg.transform.translation.y = pose[0], pose[1]
+    msg.transform.rotation = yaw_quaternion(pose[2])
+    broadcaster = tf2_ros.StaticTransformBroadcaster()
+    broadcaster.sendTransform(msg)
+    return broadcaster

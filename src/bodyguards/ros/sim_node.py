@@ -1,0 +1,363 @@
+"""sim_node: the embedded simulator behind ROS interfaces.
+
+Publishes ``/clock`` (``rate`` times real time), each robot's own map (``robot_<i>/map``: its
+sensing only, as SLAM would give), odometry and tf, the adversaries each robot's detector has
+found, and the operator's pose; serves each robot's ``move_base`` action by moving it along an
+A* path with its speed and turn-rate limits; walks the simulated operator along the
+operator node's safe path. Ground truth (the map, the adversaries) stays inside this node and
+the comm relay. When the operator reaches the goal (or time runs out) it writes
+``summary.json`` (the fields of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import actionlib
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, TransformStamped
+from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
+from nav_msgs.msg import OccupancyGrid, Odometry
+from nav_msgs.msg import Path as PathMsg
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Bool, String
+
+from bodyguards import core
+from bodyguards.graph import briefing
+from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.sim_world import Navigation, SimWorld
+from bodyguards.msg import AdversaryArray, CommEvent
+from bodyguards.ros import convert, params
+from bodyguards.ros.robot_node import caller
+from bodyguards.sim.command import METHODS, format_summary
+from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.metrics import summary
+from bodyguards.sim.runner import build_simulation
+
+TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": mission time t is ROS time t + 1 s, as in the bags
+
+
+@dataclass(frozen=True)
+class SimNodeParams:
+    """The node's parameters (README: sim_node)."""
+
+    mission: str
+    worlds_dir: str
+    robots: int
+    seed: int
+    method: str
+    rate: float
+    dt: float
+    time_limit: float
+    map_period: float
+    comm_range: float
+    out: str
+    exit_on_done: bool
+    world_frame: str
+
+
+def read_params() -> SimNodeParams:
+    """All of the node's parameters, checked."""
+    return SimNodeParams(
+        mission=params.get("mission", "tiny_rooms", str),
+        worlds_dir=params.get("worlds_dir", str(Path(__file__).resolve().parents[3] / "worlds"), str),
+        robots=params.get("robots", 0, int, minimum=0),
+        seed=params.get("seed", 0, int),
+        method=params.get("method", "bodyguards", str, choices=tuple(METHODS)),
+        rate=params.get("rate", 1.0, float, minimum=1e-3),
+        dt=params.get("dt", 0.5, float, minimum=1e-3),
+        time_limit=params.get("time_limit", 0.0, float, minimum=0.0),
+        map_period=params.get("map_period", 1.0, float, minimum=0.0),
+        comm_range=params.get("comm_range", 0.0, float),
+        out=params.get("out", "", str),
+        exit_on_done=params.get("exit_on_done", True, bool),
+        world_frame=params.get("world_frame", "world", str),
+    )
+
+
+def _transform(parent: str, child: str, pose: Pose2D, stamp: rospy.Time) -> TransformStamped:
+    msg = TransformStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = parent
+    msg.child_frame_id = child
+    msg.transform.translation.x, msg.transform.translation.y = pose.x, pose.y
+    msg.transform.rotation = convert.yaw_quaternion(pose.yaw)
+    return msg
+
+
+class SimNode:
+    """The node: a :class:`SimWorld` stepped in the main thread at ``rate`` times real time."""
+
+    def __init__(self, p: SimNodeParams):
+        from bodyguards.world.errors import WorldError
+        from bodyguards.world.mission import load_mission
+
+        self.p = p
+        try:
+            mission = load_mission(briefing.resolve_mission(p.mission, Path(p.worlds_dir)))
+            config = SimConfig(dt=p.dt, time_limit=p.time_limit or mission.time_limit)
+            sim = build_simulation(mission, METHODS[p.method](), seed=p.seed, robots=p.robots or None,
+                                   comm_range=p.comm_range if p.comm_range > 0 else None, config=config)
+        except (WorldError, OSError, ValueError) as err:
+            raise params.ParamError(f"~mission: {err}") from None
+        self.mission = mission
+        self.world = SimWorld(sim)
+        self.names = [r.view.name for r in sim.robots]
+        self.frames: Dict[str, Pose2D] = {p.world_frame: Pose2D()}
+        for a in self.world.agents():
+            name = a.view.name
+            self.frames[f"{name}/map"] = self.frames[f"{name}/odom"] = self.world.frame(name)
+        self.requests: deque = deque()
+        self.goal_seq = [0] * len(self.names)
+        self.nav_seq: Dict[int, int] = {}
+        self.lock = threading.Lock()
+        self._map_versions: Dict[str, int] = {}
+        self._map_sent: Dict[str, float] = {}
+        self._detected: Dict[str, int] = {}
+        self.wall0 = time.monotonic()
+        rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
+        self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4)
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        latched = {"queue_size": 1, "latch": True}
+        self.pub_status = rospy.Publisher("/mission/status", String, **latched)
+        self.pub_done = rospy.Publisher("/mission/done", Bool, **latched)
+        self.pub_maps = {n: rospy.Publisher(f"/{n}/map", OccupancyGrid, **latched) for n in self.names}
+        self.pub_odom = {n: rospy.Publisher(f"/{n}/odom", Odometry, queue_size=2) for n in self.names}
+        self.pub_detected = {n: rospy.Publisher(f"/{n}/detected_adversaries", AdversaryArray, **latched)
+                             for n in self.names}
+        self.pub_operator = rospy.Publisher("/operator/pose", PoseStamped, queue_size=2)
+        self.servers: List[actionlib.SimpleActionServer] = []
+        for i, name in enumerate(self.names):
+            server = actionlib.SimpleActionServer(f"/{name}/move_base", MoveBaseAction, auto_start=False)
+            server.register_goal_callback(lambda i=i: self.on_goal(i))
+            server.register_preempt_callback(lambda i=i: self.on_preempt(i))
+            server.start()
+            self.servers.append(server)
+        rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
+        rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
+        rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
+        self._publish_clock()
+        self._publish_static()
+        rospy.loginfo("sim_node: mission %s, %d robots, seed %d, %s, %.3g x real time", mission.name,
+                      len(self.names), p.seed, p.method, p.rate)
+
+    # ---- time and frames ------------------------------------------------------------------
+    @property
+    def ros_t(self) -> float:
+        """ROS time of now [s]."""
+        return self.world.sim.t + TIME_OFFSET_S
+
+    def _publish_clock(self) -> None:
+        self.pub_clock.publish(Clock(clock=rospy.Time.from_sec(self.ros_t)))
+
+    def _publish_static(self) -> None:
+        stamp = rospy.Time.from_sec(self.ros_t)
+        out = []
+        for agent in self.world.agents():
+            name = agent.view.name
+            out.append(_transform(self.p.world_frame, f"{name}/map", self.world.frame(name), stamp))
+            if name != "operator":
+                out.append(_transform(f"{name}/map", f"{name}/odom", Pose2D(), stamp))  # perfect localisation
+        self.tf_static.sendTransform(out)
+
+    def to_world(self, frame: str, point: core.Point) -> Optional[core.Point]:
+        """A point [m] of one of the simulated frames in the world frame (None: unknown frame)."""
+        pose = self.frames.get(frame or self.p.world_frame)
+        return None if pose is None else pose.apply(point)
+
+    # ---- callbacks (never take self.lock while actionlib holds its own) ----------------------
+    def on_goal(self, i: int) -> None:
+        """A new move_base goal for robot ``i``."""
+        goal = self.servers[i].accept_new_goal()
+        self.goal_seq[i] += 1
+        target = goal.target_pose
+        self.requests.append(("goal", i, self.goal_seq[i], target.header.frame_id, convert.xy(target.pose.position)))
+
+    def on_preempt(self, i: int) -> None:
+        """A cancel request for robot ``i``'s goal."""
+        self.requests.append(("cancel", i, self.goal_seq[i], "", (0.0, 0.0)))
+        self.servers[i].set_preempted()
+
+    def on_operator_path(self, msg: PathMsg) -> None:
+        """The operator node's safe path: the simulated operator walks it."""
+        frame = msg.header.frame_id or "operator/map"
+        points = [self.to_world(frame, p) for p in convert.path_points(msg)]
+        if any(p is None or not all(math.isfinite(v) for v in p) for p in points):
+            rospy.logwarn("/operator/safe_path: malformed path from %s (frame %r); ignored", caller(msg), frame)
+            return
+        with self.lock:
+            self.world.set_operator_path(points)
+
+    def on_operator_map(self, msg: OccupancyGrid) -> None:
+        """The operator's own map: what the safety monitor checks the operator against."""
+        frame = msg.header.frame_id or "operator/map"
+        try:
+            grid = convert.grid_of(msg)
+        except ValueError as err:
+            rospy.logwarn("/operator/map: malformed map from %s: %s; ignored", caller(msg), err)
+            return
+        pose = self.frames.get(frame)
+        if pose is None:
+            rospy.logwarn("/operator/map: unknown frame %r from %s; ignored", frame, caller(msg))
+            return
+        with self.lock:
+            self.world.set_operator_map(grid, pose)
+
+    def on_event(self, msg: CommEvent) -> None:
+        """A communication event the relay saw (for the summary's counts)."""
+        with self.lock:
+            agents = (*msg.agents, "", "")[:2]
+            self.world.add_event(msg.header.stamp.to_sec() - TIME_OFFSET_S, msg.kind, agents, convert.xy(msg.position))
+
+    # ---- the loop -----------------------------------------------------------------------
+    def _apply_requests(self) -> None:
+        while self.requests:
+            kind, i, seq, frame, point = self.requests.popleft()
+            if kind == "cancel":
+                if self.nav_seq.get(i) == seq:
+                    self.world.cancel(i)
+                    self.nav_seq.pop(i, None)
+                continue
+            goal = self.to_world(frame or f"{self.names[i]}/map", point)
+            if goal is None:
+                nav = Navigation(point, status="aborted", reason=f"unknown frame {frame!r}")
+                self._finish(i, seq, nav)
+                continue
+            self.world.set_goal(i, goal)
+            self.nav_seq[i] = seq
+
+    def _finish(self, i: int, seq: int, nav: Navigation) -> None:
+        server = self.servers[i]
+        with server.lock:  # the goal may have been replaced meanwhile: answer only the one that ended
+            if seq != self.goal_seq[i] or not server.is_active():
+                return
+            if nav.status == "succeeded":
+                server.set_succeeded(MoveBaseResult())
+            else:
+                server.set_aborted(MoveBaseResult(), nav.reason)
+
+    def step(self) -> None:
+        """One simulation step and everything it publishes."""
+        with self.lock:
+            self._apply_requests()
+            ended = self.world.step()
+            finished = [(i, self.nav_seq.pop(i, -1), nav) for i, nav in ended]
+        for i, seq, nav in finished:
+            self._finish(i, seq, nav)
+        self._publish_clock()
+        self._publish_state()
+
+    def _publish_state(self) -> None:
+        stamp = rospy.Time.from_sec(self.ros_t)
+        sim = self.world.sim
+        transforms = []
+        for i, robot in enumerate(sim.robots):
+            name = robot.view.name
+            local = self.world.frame(name).inverse()
+            x, y = local.apply(robot.view.position)
+            pose = Pose2D(x, y, robot.heading)
+            transforms.append(_transform(f"{name}/odom", f"{name}/base_link", pose, stamp))
+            odom = Odometry()
+            odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, f"{name}/odom", f"{name}/base_link"
+            odom.pose.pose.position = convert.point_msg((x, y))
+            odom.pose.pose.orientation = convert.yaw_quaternion(robot.heading)
+            self.pub_odom[name].publish(odom)
+            if self.servers[i].is_active():
+                feedback = MoveBaseFeedback()
+                feedback.base_position.header = odom.header
+                feedback.base_position.pose = odom.pose.pose
+                self.servers[i].publish_feedback(feedback)
+            self._publish_map(name, robot, local)
+        operator = sim.operator
+        local = self.world.frame("operator").inverse()
+        x, y = local.apply(operator.view.position)
+        transforms.append(_transform("operator/map", "operator/base_link", Pose2D(x, y, 0.0), stamp))
+        self.tf.sendTransform(transforms)
+        pose = PoseStamped()
+        pose.header.stamp, pose.header.frame_id = stamp, "operator/map"
+        pose.pose.position = convert.point_msg((x, y))
+        pose.pose.orientation.w = 1.0
+        self.pub_operator.publish(pose)
+
+    def _publish_map(self, name: str, robot, local: Pose2D) -> None:
+        knowledge = robot.view.knowledge
+        t = self.ros_t
+        if knowledge.version != self._map_versions.get(name) and t - self._map_sent.get(name, -math.inf) >= \
+                self.p.map_period:
+            self._map_versions[name], self._map_sent[name] = knowledge.version, t
+            self.pub_maps[name].publish(convert.grid_msg(self.world.own_map(name), f"{name}/map", t))
+        if len(knowledge.detected) != self._detected.get(name):
+            self._detected[name] = len(knowledge.detected)
+            index = int(name.rsplit("_", 1)[1])
+            found = {f"adv_{k}": core.Adversary(local.apply(a.position), a.risk_range)
+                     for k, a in self.world.detected(index).items()}
+            self.pub_detected[name].publish(convert.adversary_array(found, f"{name}/map", t))
+
+    def run(self) -> str:
+        """Steps until the mission ends; returns its status."""
+        self.pub_status.publish(String("running"))
+        self.pub_done.publish(Bool(False))
+        status = self.world.start()
+        next_wall = time.monotonic()
+        period = self.p.dt / self.p.rate
+        while status is None and not rospy.is_shutdown():
+            self.step()
+            status = self.world.sim.status
+            next_wall += period
+            delay = next_wall - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                next_wall = time.monotonic()  # behind: do not try to catch up in a burst
+        return status or "interrupted"
+
+    def finish(self, status: str) -> dict:
+        """Writes ``summary.json`` (if ``~out``) and announces the end."""
+        with self.lock:
+            result = summary(self.world.sim, time.monotonic() - self.wall0)
+        result["status"] = status
+        if self.p.out:
+            out = Path(self.p.out)
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
+        rospy.loginfo("sim_node: mission %s\n%s", status, format_summary(result))
+        self.pub_status.publish(String(status))
+        self.pub_done.publish(Bool(True))
+        return result
+
+    def idle(self) -> None:
+        """After the end: keep the clock going (robots stand still) until shutdown."""
+        period = self.p.dt / self.p.rate
+        while not rospy.is_shutdown():
+            with self.lock:
+                self.world.sim.t += self.p.dt
+            self._publish_clock()
+            self._publish_state()
+            time.sleep(period)
+
+
+def main() -> int:
+    """Entry point of ``scripts/sim_node``."""
+    rospy.init_node("sim_node")
+    try:
+        node = SimNode(read_params())
+    except params.ParamError as err:
+        rospy.logfatal("sim_node: %s", err)
+        return 1
+    status = node.run()
+    node.finish(status)
+    if node.p.exit_on_done:
+        time.sleep(0.5)  # let the latched end messages out
+        rospy.signal_shutdown(f"mission {status}")
+        return 0
+    node.idle()
+    return 0

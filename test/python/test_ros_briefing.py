@@ -1,0 +1,41 @@
+"""The mission briefing on the parameter server (bodyguards.graph.briefing)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from bodyguards.graph import briefing
+from bodyguards.sim.strategy_api import MissionParams
+
+WORLDS = Path(__file__).resolve().parents[2] / "worlds"
+PARAMS = MissionParams(goal=(14.5, 10.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
+                       detection_range=3.0, comm_range=math.inf, replan_period=2.0, robots=3)
+
+
+def test_the_briefing_round_trips_through_plain_values():
+    values = briefing.to_dict(PARAMS)
+    assert values["comm_range"] == "inf" and values["goal"] == [14.5, 10.5]
+    assert briefing.from_dict(values) == PARAMS
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("goal", [1.0], "goal"),
+    ("robot_speed", 0.0, "robot_speed"),
+    ("sensor_range", "far", "sensor_range"),
+    ("robots", 0, "robots"),
+    ("replan_period", float("inf"), "replan_period"),
+])
+def test_bad_values_are_named(key, value, message):
+    values = {**briefing.to_dict(PARAMS), key: value}
+    with pytest.raises(ValueError, match=message):
+        briefing.from_dict(values)
+
+
+def test_missions_resolve_by_name_or_path(tmp_path):
+    assert briefing.resolve_mission("tiny_rooms", WORLDS) == WORLDS / "tiny_rooms.yaml"
+    assert briefing.resolve_mission(str(WORLDS / "office.yaml"), tmp_path) == WORLDS / "office.yaml"
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        briefing.resolve_mission("nowhere", WORLDS)

@@ -1,0 +1,96 @@
+"""The embedded simulator driven by navigation goals (bodyguards.graph.sim_world)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bodyguards import core
+from bodyguards.graph.sim_world import SimWorld
+from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.runner import build_simulation
+from bodyguards.strategy.bodyguards import BodyGuardsStrategy
+from bodyguards.world.mission import load_mission
+
+WORLDS = Path(__file__).resolve().parents[2] / "worlds"
+
+
+def world(mission: str = "tiny_rooms", robots: int = 1) -> SimWorld:
+    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=3, robots=robots,
+                           config=SimConfig(dt=0.5, time_limit=600.0))
+    w = SimWorld(sim)
+    assert w.start() is None
+    return w
+
+
+def test_each_agent_frame_is_the_world_moved_to_its_start_on_the_truth_lattice():
+    w = world(robots=2)
+    for agent in w.agents():
+        name = agent.view.name
+        frame = w.frame(name)
+        assert (frame.x, frame.y) == agent.view.position and frame.yaw == 0.0
+        local = w.local_geometry(name)
+        assert local.shape == w.sim.truth.shape
+        assert frame.apply(local.origin) == pytest.approx(w.sim.truth.origin)
+
+
+def test_a_goal_is_reached_at_the_robot_speed_along_free_cells_only():
+    w = world()
+    robot = w.sim.robots[0]
+    goal = (6.5, 1.5)
+    w.set_goal(0, goal)
+    ended = []
+    positions = [robot.view.position]
+    while not ended and w.sim.t < 120:
+        ended = w.step()
+        positions.append(robot.view.position)
+    assert ended and ended[0][1].status == "succeeded"
+    assert math.dist(robot.view.position, goal) < 1e-3
+    step = w.sim.config.dt * w.sim.params.robot_speed
+    for a, b in zip(positions, positions[1:]):
+        assert math.dist(a, b) <= step + 1e-9
+        assert core.segment_passable(w.sim.truth, a, b, core.Traversal.KNOWN_FREE)
+    assert robot.distance >= math.dist(positions[0], goal) - 1e-6
+
+
+def test_a_goal_inside_a_wall_or_off_the_map_is_aborted():
+    w = world()
+    truth = w.sim.truth
+    ys, xs = np.nonzero(truth.occupied())
+    wall = truth.center_of((int(xs[len(xs) // 2]), int(ys[len(ys) // 2])))
+    w.set_goal(0, wall)  # unknown to the robot yet: move_base tries, until it sees the wall
+    ended = []
+    while not ended and w.sim.t < 300:
+        ended = w.step()
+    assert ended and ended[0][1].status == "aborted" and ended[0][1].reason == "no path to the goal"
+    w.set_goal(0, (-50.0, -50.0))
+    ended = w.step()
+    assert ended[0][1].status == "aborted" and "off the map" in ended[0][1].reason
+
+
+def test_the_operator_walks_its_path_and_the_monitor_waits_for_its_first_map():
+    w = world()
+    operator = w.sim.operator
+    start = operator.view.position
+    w.set_operator_path([(start[0] + 1.0, start[1])])
+    for _ in range(8):  # 1 m at 0.3 m/s
+        w.step()
+    assert operator.view.position == pytest.approx((start[0] + 1.0, start[1]))
+    assert w.sim.safety.report.violations == 0  # no map yet: nothing to judge against
+    unknown = core.GridMap(np.full(w.sim.truth.shape, core.UNKNOWN, np.int8), w.sim.truth.resolution,
+                           w.local_geometry("operator").origin)
+    w.set_operator_map(unknown, w.frame("operator"))
+    w.step()
+    assert w.sim.safety.report.unknown_entries == 1  # standing where its map knows nothing
+
+
+def test_robots_see_only_by_their_own_sensing():
+    w = world(robots=2)
+    w.step()
+    own = [w.own_map(r.view.name) for r in w.sim.robots]
+    assert all(np.count_nonzero(g.data >= 0) > 0 for g in own)
+    assert not (own[0].data >= 0).all()
+    assert own[0].origin == pytest.approx(w.local_geometry("robot_0").origin)

@@ -1,0 +1,159 @@
+#!/usr/bin/env python3
+"""rostest: the comm relay delivers a packet only in range and in sight, moved into the receiver's frame.
+
+tiny_rooms has a wall at x = 7.8-8.0 m with a door at y = 1.6-2.6 m. The receiver's frame is
+turned a quarter turn against the sender's, so the delivered map must be rotated.
+"""
+
+import math
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+from bodyguards.msg import Adversary, InfoPacket, LinkState
+from geometry_msgs.msg import PoseStamped, TransformStamped
+
+FRAMES = {"robot_0": (1.0, 0.4, 0.0), "robot_1": (2.0, -0.4, math.pi / 2)}  # x, y, yaw in world
+RES = 0.2
+WALL_CELL = (3, 4)  # occupied cell of the sender's 10 x 10 map
+
+
+def to_frame(name, point):
+    x, y, yaw = FRAMES[name]
+    dx, dy = point[0] - x, point[1] - y
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (c * dx + s * dy, -s * dx + c * dy)
+
+
+def to_world(name, point):
+    x, y, yaw = FRAMES[name]
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (x + c * point[0] - s * point[1], y + s * point[0] + c * point[1])
+
+
+def transform(parent, child, x, y, yaw):
+    msg = TransformStamped()
+    msg.header.stamp = rospy.Time.now()
+    msg.header.frame_id, msg.child_frame_id = parent, child
+    msg.transform.translation.x, msg.transform.translation.y = x, y
+    msg.transform.rotation.z, msg.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return msg
+
+
+class RelayTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("comm_relay_check")
+        cls.static = tf2_ros.StaticTransformBroadcaster()
+        cls.static.sendTransform([transform("world", f"{n}/map", *f) for n, f in FRAMES.items()])
+        cls.dynamic = tf2_ros.TransformBroadcaster()
+        cls.positions = {"robot_0": (6.0, 2.0), "robot_1": (10.0, 2.0)}
+        cls.lock = threading.Lock()
+        cls.inbox, cls.deliveries = [], []
+        rospy.Subscriber("/robot_1/packets_in", InfoPacket, lambda m: cls._add(cls.inbox, m))
+        rospy.Subscriber("/comm/deliveries", LinkState, lambda m: cls._add(cls.deliveries, m))
+        cls.outbox = rospy.Publisher("/robot_0/packets_out", InfoPacket, queue_size=4)
+        rospy.Timer(rospy.Duration(0.05), cls._poses)
+        deadline = time.monotonic() + 30
+        while cls.outbox.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        time.sleep(1.0)
+
+    @classmethod
+    def _add(cls, box, msg):
+        with cls.lock:
+            box.append(msg)
+
+    @classmethod
+    def _poses(cls, event):
+        with cls.lock:
+            positions = dict(cls.positions)
+        cls.dynamic.sendTransform([transform(f"{n}/map", f"{n}/base_link", *to_frame(n, p), 0.0)
+                                   for n, p in positions.items()])
+
+    def place(self, robot_0, robot_1):
+        with self.lock:
+            self.positions = {"robot_0": robot_0, "robot_1": robot_1}
+            type(self).positions = self.positions
+        time.sleep(0.5)  # let the poses reach the relay
+
+    def packet(self, seq, sender="robot_0"):
+        msg = InfoPacket(sender=sender, receiver="", seq=seq)
+        msg.header.stamp = rospy.Time.now()
+        msg.header.frame_id = msg.map.header.frame_id = "robot_0/map"
+        info = msg.map.info
+        info.resolution, info.width, info.height = RES, 10, 10
+        info.origin.orientation.w = 1.0
+        data = [0] * 100
+        data[WALL_CELL[1] * 10 + WALL_CELL[0]] = 100
+        msg.map.data = data
+        msg.adversaries = [Adversary(id="adv_5", risk_range=3.0)]
+        msg.adversaries[0].position.x, msg.adversaries[0].position.y = 1.0, 1.0
+        pose = PoseStamped()
+        pose.header.frame_id = "robot_0/map"
+        pose.pose.position.x, pose.pose.position.y = to_frame("robot_0", self.positions["robot_0"])
+        msg.plan.path.header.frame_id = "robot_0/map"
+        msg.plan.path.poses = [pose]
+        return msg
+
+    def send_and_wait(self, seq, sender="robot_0", wait=3.0):
+        """Publishes a packet; returns (delivered message or None, the relay's record or None)."""
+        self.outbox.publish(self.packet(seq, sender))
+        deadline = time.monotonic() + wait
+        while time.monotonic() < deadline:
+            with self.lock:
+                got = [m for m in self.inbox if m.seq == seq]
+                records = [d for d in self.deliveries if d.header.stamp.to_sec() > 0]
+            if got:
+                return got[0], records[-1] if records else None
+            time.sleep(0.05)
+        with self.lock:
+            return None, self.deliveries[-1] if self.deliveries else None
+
+    def test_1_in_range_and_sight_it_delivers_in_the_receivers_frame(self):
+        self.place((6.0, 2.0), (10.0, 2.0))  # 4 m apart, through the door
+        got, record = self.send_and_wait(1)
+        self.assertIsNotNone(got, "a packet in range and in sight was not delivered")
+        self.assertEqual(got.header.frame_id, "robot_1/map")
+        self.assertTrue(record.connected and record.line_of_sight)
+        # The sender's occupied cell lies at the same world point in the receiver's map.
+        wx, wy = to_world("robot_0", ((WALL_CELL[0] + 0.5) * RES, (WALL_CELL[1] + 0.5) * RES))
+        rx, ry = to_frame("robot_1", (wx, wy))
+        info = got.map.info
+        col = math.floor((rx - info.origin.position.x) / info.resolution)
+        row = math.floor((ry - info.origin.position.y) / info.resolution)
+        self.assertEqual(got.map.data[row * info.width + col], 100)
+        self.assertEqual(sum(1 for v in got.map.data if v == 100), 1)
+        adversary = got.adversaries[0].position
+        ax, ay = to_frame("robot_1", to_world("robot_0", (1.0, 1.0)))
+        self.assertAlmostEqual(adversary.x, ax, places=6)
+        self.assertAlmostEqual(adversary.y, ay, places=6)
+
+    def test_2_out_of_range_it_drops(self):
+        self.place((1.0, 2.0), (10.0, 2.0))  # 9 m apart, in sight through the door
+        got, record = self.send_and_wait(2)
+        self.assertIsNone(got, "a packet between agents 9 m apart was delivered")
+        self.assertFalse(record.connected)
+        self.assertAlmostEqual(record.distance, 9.0, places=3)
+        self.assertTrue(record.line_of_sight)
+
+    def test_3_out_of_sight_it_drops(self):
+        self.place((6.0, 4.0), (10.0, 4.0))  # 4 m apart, the wall between
+        got, record = self.send_and_wait(3)
+        self.assertIsNone(got, "a packet through a wall was delivered")
+        self.assertFalse(record.connected or record.line_of_sight)
+        self.assertAlmostEqual(record.distance, 4.0, places=3)
+
+    def test_4_a_forged_sender_is_dropped_and_the_relay_goes_on(self):
+        self.place((6.0, 2.0), (10.0, 2.0))
+        got, _ = self.send_and_wait(4, sender="robot_1")  # robot_1's name on robot_0's outbox
+        self.assertIsNone(got)
+        got, _ = self.send_and_wait(5)
+        self.assertIsNotNone(got, "the relay stopped delivering after a malformed packet")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("bodyguards", "comm_relay_check", RelayTest)
