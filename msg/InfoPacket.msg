@@ -3,7 +3,9 @@ Header header                       # stamp: when it was sent; frame_id: frame o
 string sender                       # "robot_0" ... or "operator"
 string receiver                     # intended receiver, or "" for anyone in contact
 uint32 seq                          # sender's packet counter (the relay logs drops by it)
-nav_msgs/OccupancyGrid map          # the sender's local map
+nav_msgs/OccupancyGrid map          # the sender's local map (0 x 0 cells: none yet)
+uint8[] cleared                     # per map cell, row-major like map.data: 1 where the sender
+                                    # has checked the cell for adversaries (within detection range); empty: none
 bodyguards/Adversary[] adversaries  # adversaries the sender knows
 time operator_stamp                 # when the sender last heard the operator's plan (0: never)
 nav_msgs/Path operator_plan         # the operator's plan as the sender knows it

@@ -43,9 +43,8 @@ def test_a_packet_survives_the_wire():
     got = convert.packet_of(wire(convert.packet_msg(sent)))
     assert (got.sender, got.receiver, got.seq, got.frame) == (sent.sender, sent.receiver, sent.seq, sent.frame)
     assert got.stamp == pytest.approx(sent.stamp)
-    np.testing.assert_array_equal(got.grid.known_free(), sent.grid.known_free())
-    np.testing.assert_array_equal(got.grid.occupied(), sent.grid.occupied())
-    np.testing.assert_array_equal(got.cleared, sent.cleared & sent.grid.known_free())
+    np.testing.assert_array_equal(got.grid.data, sent.grid.data)  # the map travels as it is
+    np.testing.assert_array_equal(got.cleared, sent.cleared)
     assert got.grid.resolution == 0.2  # the decimal, not float32's 0.200000003
     assert got.grid.origin == pytest.approx((-1.0, 2.0))
     assert got.adversaries == sent.adversaries
@@ -75,6 +74,7 @@ def _broken(change) -> InfoPacket:
 @pytest.mark.parametrize("change, message", [
     (lambda m: setattr(m.map, "data", list(m.map.data)[:-1]), "cells for"),
     (lambda m: setattr(m.map, "data", [120] * len(m.map.data)), "-1..100"),
+    (lambda m: setattr(m, "cleared", bytes(m.cleared)[:-1]), "cleared: 11 cells, expected 12"),
     (lambda m: setattr(m.map.info, "resolution", 0.0), "resolution"),
     (lambda m: setattr(m.map.info.origin.orientation, "z", 1.0), "rotated"),
     (lambda m: setattr(m.map.header, "frame_id", "elsewhere"), "frame"),

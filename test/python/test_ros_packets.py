@@ -14,8 +14,6 @@ from bodyguards.graph.packets import (
     Packet,
     PacketError,
     apply_packet,
-    decode_cleared,
-    encode_cleared,
     packet_of,
     transform_packet,
 )
@@ -36,14 +34,6 @@ def view(name: str, index: int, rows=ROWS, origin=(0.0, 0.0), known=None) -> Age
         seen[:, known] = True
         knowledge.observe(truth, seen, 1.0, cleared=seen)
     return AgentView(name, index, (0.5, 0.5), knowledge, PARAMS)
-
-
-def test_the_cleared_mask_travels_inside_the_map_values():
-    grid = ascii_grid(["..#?", "...."])
-    cleared = np.array([[True, False, True, False], [False, True, False, False]])
-    data, back = decode_cleared(encode_cleared(grid, cleared))
-    assert (core.GridMap(data, 1.0).known_free() == grid.known_free()).all()
-    assert (back == (cleared & grid.known_free())).all()
 
 
 def test_a_robot_merges_a_peer_packet_like_the_simulator_exchange():

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field, replace
-from typing import Dict, Optional, Tuple
+from typing import Dict, Optional
 
 import numpy as np
 
@@ -111,27 +111,6 @@ def _check_plan(name: str, plan: Plan) -> None:
         _check_point(f"{name}.path[{k}]", point)
     if plan.target is not None:
         _check_point(f"{name}.target", plan.target)
-
-
-# ---- the cleared mask on the wire ------------------------------------------------------
-def encode_cleared(grid: core.GridMap, cleared: np.ndarray) -> np.ndarray:
-    """The map's cells with its cleared mask folded in, for an ``OccupancyGrid``.
-
-    Known free cells that were cleared of adversaries are 0, known free cells only mapped
-    (seen beyond detection range) at least 1: both still read as free to any map consumer.
-    """
-    data = grid.data.copy()
-    free = grid.known_free()
-    data[free & cleared] = core.FREE
-    uncleared = free & ~cleared
-    data[uncleared] = np.maximum(data[uncleared], 1)
-    return data
-
-
-def decode_cleared(data: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Inverse of :func:`encode_cleared`: ``(data, cleared)``; cleared free cells read 0."""
-    cleared = data == core.FREE
-    return data, cleared
 
 
 # ---- adversary names ---------------------------------------------------------------------

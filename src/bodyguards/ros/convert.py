@@ -2,9 +2,9 @@
 
 Conventions on the wire (also in the README):
 
-- ``InfoPacket.map`` folds in the cells the sender cleared of adversaries: cleared free
-  cells are 0, free cells only mapped are 1..49 (:func:`bodyguards.graph.packets.encode_cleared`).
-  A map of 0 x 0 cells means the sender knows no map yet.
+- ``InfoPacket.map`` is the sender's map as it is; ``InfoPacket.cleared`` holds one byte per
+  map cell, 1 where the sender checked the cell for adversaries (empty: none checked). A map of 0 x 0 cells means
+  the sender knows no map yet.
 - ``RobotPlan.path`` and ``InfoPacket.operator_plan`` start at the agent's position at the
   stamp; the plan's waypoints follow. An empty ``operator_plan`` means no news of the operator.
 """
@@ -21,7 +21,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 
 from bodyguards import core
 from bodyguards.graph.frames import Pose2D
-from bodyguards.graph.packets import Packet, PacketError, decode_cleared, encode_cleared
+from bodyguards.graph.packets import Packet, PacketError
 from bodyguards.msg import Adversary, AdversaryArray, InfoPacket, RobotPlan
 from bodyguards.sim.strategy_api import OperatorNews, Plan
 
@@ -169,7 +169,8 @@ def packet_msg(packet: Packet) -> InfoPacket:
     msg.header.frame_id = packet.frame
     msg.header.stamp = stamp_of(packet.stamp)
     if packet.grid is not None:
-        msg.map = grid_msg(packet.grid, packet.frame, packet.stamp, encode_cleared(packet.grid, packet.cleared))
+        msg.map = grid_msg(packet.grid, packet.frame, packet.stamp, packet.grid.data)
+        msg.cleared = np.ascontiguousarray(packet.cleared, dtype=np.uint8).tobytes()
     else:
         msg.map.header.frame_id = packet.frame
         msg.map.info.resolution = 1.0
@@ -199,8 +200,12 @@ def packet_of(msg: InfoPacket) -> Packet:
                 raise PacketError(f"map: frame {msg.map.header.frame_id!r} differs from the packet's "
                                   f"{msg.header.frame_id!r}")
             grid = grid_of(msg.map)
-            data, cleared = decode_cleared(grid.data)
-            grid = grid.with_data(data)
+            cleared_bytes = np.frombuffer(bytes(msg.cleared), dtype=np.uint8)
+            if cleared_bytes.size == 0:
+                cleared_bytes = np.zeros(grid.data.size, dtype=np.uint8)  # a sender that checks nothing
+            if cleared_bytes.size != grid.data.size:
+                raise PacketError(f"cleared: {cleared_bytes.size} cells, expected {grid.data.size} like map.data")
+            cleared = cleared_bytes.reshape(grid.shape) != 0
         position, plan = plan_of(msg.plan)
         if position is None:
             raise PacketError("plan.path: empty (it starts at the sender's position)")
