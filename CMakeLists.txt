@@ -17,7 +17,7 @@ find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
 
-add_message_files(FILES Adversary.msg AdversaryArray.msg CommEvent.msg Frontier.msg FrontierArray.msg
+add_message_files(FILES Adversary.msg Appointment.msg AdversaryArray.msg CommEvent.msg Frontier.msg FrontierArray.msg
   RobotPlan.msg InfoPacket.msg LinkState.msg)
 add_service_files(FILES PlanPath.srv GetFrontiers.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
@@ -89,6 +89,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # rospy nodes: entry points that re-execute in the project's venv (bodyguards.ros.entry).
 catkin_install_python(PROGRAMS scripts/robot_node scripts/operator_node scripts/comm_relay scripts/sim_node
+  scripts/stage_sim scripts/mapper_node scripts/navigator_node
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -------------------------------------------------------------------

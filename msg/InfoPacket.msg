@@ -11,4 +11,5 @@ time operator_stamp                 # when the sender last heard the operator's 
 nav_msgs/Path operator_plan         # the operator's plan as the sender knows it
 bool has_temporary_goal
 geometry_msgs/Point temporary_goal  # [m] the operator's temporary goal (if has_temporary_goal)
+bodyguards/Appointment[] appointments  # the sender's planned ring meetings
 bodyguards/RobotPlan plan           # the sender's own plan (empty robot name for the operator)

@@ -35,7 +35,7 @@ def packet() -> Packet:
     news = OperatorNews(3.5, (0.1, 2.1), Plan(((0.3, 2.1), (0.5, 2.3)), "move", (0.5, 2.3)))
     return Packet("robot_1", "", 12, 4.25, "robot_0/map", (0.2, 2.4), grid, cleared,
                   {"adv_2": core.Adversary((0.4, 2.2), 3.0)}, news,
-                  Plan(((0.3, 2.5), (0.5, 2.5)), "return", (0.5, 2.5)))
+                  Plan(((0.3, 2.5), (0.5, 2.5)), "return", (0.5, 2.5)), {"robot_2": ((0.7, 2.9), 61.5)})
 
 
 def test_a_packet_survives_the_wire():
@@ -56,6 +56,9 @@ def test_a_packet_survives_the_wire():
     assert news.time == pytest.approx(3.5) and news.position == pytest.approx((0.1, 2.1))
     np.testing.assert_allclose(news.plan.waypoints, sent.operator_news.plan.waypoints)
     assert news.plan.target == pytest.approx((0.5, 2.3))
+    assert got.appointments.keys() == {"robot_2"}
+    assert got.appointments["robot_2"][0] == pytest.approx((0.7, 2.9))
+    assert got.appointments["robot_2"][1] == pytest.approx(61.5)
 
 
 def test_a_packet_without_map_or_news_stays_without():

@@ -42,6 +42,7 @@ def test_a_robot_merges_a_peer_packet_like_the_simulator_exchange():
     a.knowledge.learn_adversary(4, core.Adversary((2.5, 2.5), 3.0), t=1.0)
     a.plan = Plan(((1.5, 0.5), (2.5, 0.5)), "explore", (2.5, 0.5))
     a.operator_news = OperatorNews(1.5, (0.5, 0.5), Plan(((0.5, 1.5),), "move", (0.5, 1.5)))
+    a.appointments["robot_1"] = ((4.5, 0.5), 30.0)
     expected = Knowledge(b.knowledge.grid.with_data(b.knowledge.grid.data.copy()), b.knowledge.stamp.copy(),
                          b.knowledge.cleared.copy())
     expected.merge_from(a.knowledge)
@@ -55,6 +56,7 @@ def test_a_robot_merges_a_peer_packet_like_the_simulator_exchange():
     assert b.operator_news == a.operator_news and b.last_operator_contact == 1.5
     assert b.peer_plans["robot_0"] == (2.0, a.plan)
     assert b.peers["robot_0"].position == a.position
+    assert b.peers["robot_0"].appointments == {"robot_1": ((4.5, 0.5), 30.0)}  # ring meetings travel too
 
 
 def test_the_operator_sends_its_own_plan_as_news_and_learns_only_maps():
@@ -79,6 +81,7 @@ def test_a_packet_moved_to_another_frame_puts_every_cell_and_point_at_the_same_w
     sender = view("robot_0", 0, origin=(-1.0, -1.0), known=slice(0, 6))
     sender.knowledge.learn_adversary(0, core.Adversary((2.0, 0.0), 3.0))
     sender.plan = Plan(((3.0, 1.0),), "explore", (3.0, 1.0))
+    sender.appointments["robot_1"] = ((2.0, 2.0), 40.0)
     packet = packet_of(sender, 1.0, 1, "robot_0/map", AdversaryIds())
     target = GridGeometry(1.0, (-3.0, 0.0), 8, 4)  # the receiver's map
     moved = transform_packet(packet, receiver_from_sender, "robot_1/map", target)
@@ -89,6 +92,8 @@ def test_a_packet_moved_to_another_frame_puts_every_cell_and_point_at_the_same_w
         assert moved.grid.data[ry, rx] == packet.grid.data[sy, sx]
     assert world_from_receiver.apply(moved.adversaries["adv_0"].position) == pytest.approx((3.0, 1.0))
     assert world_from_receiver.apply(moved.plan.target) == pytest.approx((4.0, 2.0))
+    point, when = moved.appointments["robot_1"]
+    assert world_from_receiver.apply(point) == pytest.approx((3.0, 3.0)) and when == 40.0
     assert world_from_receiver.apply(moved.position) == pytest.approx(world_from_sender.apply(packet.position))
 
 
@@ -100,6 +105,8 @@ def test_a_packet_moved_to_another_frame_puts_every_cell_and_point_at_the_same_w
     ({"adversaries": {"a": core.Adversary((0.0, 0.0), -1.0)}}, "risk_range"),
     ({"plan": Plan(((0.0, math.nan),), "explore")}, r"plan.path\[0\]"),
     ({"cleared": np.zeros((1, 1), bool)}, "map"),
+    ({"appointments": {"operator": ((0.0, 0.0), 1.0)}}, "appointments"),
+    ({"appointments": {"robot_1": ((0.0, 0.0), math.inf)}}, r"appointments\[robot_1\].stamp"),
 ])
 def test_malformed_packets_name_what_is_wrong(change, field):
     good = packet_of(view("robot_0", 0, known=slice(0, 2)), 1.0, 1, "map", AdversaryIds())

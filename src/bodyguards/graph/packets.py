@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field, replace
-from typing import Dict, Optional
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 
@@ -61,6 +61,7 @@ class Packet:
         operator_news: the sender's latest news of the operator (the operator's own plan
             when the sender is the operator); None if it has none.
         plan: the sender's own plan.
+        appointments: the sender's planned ring meetings: peer name -> (point [m], time [s]).
     """
 
     sender: str
@@ -74,6 +75,7 @@ class Packet:
     adversaries: Dict[str, core.Adversary] = field(default_factory=dict)
     operator_news: Optional[OperatorNews] = None
     plan: Plan = field(default_factory=Plan)
+    appointments: Dict[str, Tuple[core.Point, float]] = field(default_factory=dict)
 
     def validate(self) -> None:
         """Raises :class:`PacketError` when a field is out of its domain."""
@@ -93,6 +95,12 @@ class Packet:
             if not (math.isfinite(adversary.risk_range) and adversary.risk_range > 0):
                 raise PacketError(f"adversaries[{name}].risk_range: must be > 0 [m], got {adversary.risk_range}")
         _check_plan("plan", self.plan)
+        for peer, (point, when) in self.appointments.items():
+            if not is_agent(peer) or peer == OPERATOR:
+                raise PacketError(f"appointments: expected a peer 'robot_<i>', got {peer!r}")
+            _check_point(f"appointments[{peer}].point", point)
+            if not math.isfinite(when):
+                raise PacketError(f"appointments[{peer}].stamp: not finite ({when})")
         news = self.operator_news
         if news is not None:
             if not math.isfinite(news.time):
@@ -150,7 +158,7 @@ def packet_of(view: AgentView, t: float, seq: int, frame: str, ids: AdversaryIds
         sender=view.name, receiver=receiver, seq=seq, stamp=t, frame=frame, position=view.position,
         grid=knowledge.grid if has_map else None, cleared=knowledge.cleared.copy() if has_map else None,
         adversaries={ids.name(k): a for k, a in knowledge.adversaries.items()},
-        operator_news=news, plan=view.plan,
+        operator_news=news, plan=view.plan, appointments=dict(view.appointments),
     )
 
 
@@ -181,8 +189,10 @@ def transform_packet(packet: Packet, dst_from_src: Pose2D, frame: str,
         news = OperatorNews(news.time, dst_from_src.apply(news.position), _move_plan(news.plan, dst_from_src))
     adversaries = {name: core.Adversary(dst_from_src.apply(a.position), a.risk_range)
                    for name, a in packet.adversaries.items()}
+    appointments = {peer: (dst_from_src.apply(point), when) for peer, (point, when) in packet.appointments.items()}
     return replace(packet, frame=frame, position=dst_from_src.apply(packet.position), grid=grid, cleared=cleared,
-                   adversaries=adversaries, operator_news=news, plan=_move_plan(packet.plan, dst_from_src))
+                   adversaries=adversaries, operator_news=news, plan=_move_plan(packet.plan, dst_from_src),
+                   appointments=appointments)
 
 
 def reframe_knowledge(knowledge: Knowledge, geometry: GridGeometry) -> Knowledge:
@@ -241,5 +251,5 @@ def apply_packet(view: AgentView, packet: Packet, ids: AdversaryIds) -> int:
         view.last_operator_contact = max(view.last_operator_contact, news.time)
     if packet.sender != OPERATOR:
         view.peer_plans[packet.sender] = (packet.stamp, packet.plan)
-        view.peers[packet.sender] = PeerNews(packet.stamp, packet.position, packet.plan, {})
+        view.peers[packet.sender] = PeerNews(packet.stamp, packet.position, packet.plan, dict(packet.appointments))
     return changed

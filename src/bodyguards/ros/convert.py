@@ -22,7 +22,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from bodyguards import core
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.packets import Packet, PacketError
-from bodyguards.msg import Adversary, AdversaryArray, InfoPacket, RobotPlan
+from bodyguards.msg import Adversary, AdversaryArray, Appointment, InfoPacket, RobotPlan
 from bodyguards.sim.strategy_api import OperatorNews, Plan
 
 
@@ -184,6 +184,8 @@ def packet_msg(packet: Packet) -> InfoPacket:
         if news.plan.target is not None:
             msg.temporary_goal = point_msg(news.plan.target)
     msg.plan = robot_plan_msg(packet.sender, packet.plan, packet.position, packet.frame, packet.stamp)
+    msg.appointments = [Appointment(peer=peer, point=point_msg(point), stamp=stamp_of(when))
+                        for peer, (point, when) in sorted(packet.appointments.items())]
     return msg
 
 
@@ -220,6 +222,7 @@ def packet_of(msg: InfoPacket) -> Packet:
             sender=msg.sender, receiver=msg.receiver, seq=int(msg.seq), stamp=msg.header.stamp.to_sec(),
             frame=msg.header.frame_id, position=position, grid=grid, cleared=cleared,
             adversaries=adversaries_of(msg.adversaries), operator_news=news, plan=plan,
+            appointments={a.peer: (xy(a.point), a.stamp.to_sec()) for a in msg.appointments},
         )
     except PacketError:
         raise
