@@ -37,6 +37,7 @@
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -1,0 +1,164 @@
+"""mapper_node: occupancy-grid mapping from a laser and the odometry pose, in place of gmapping.
+
+Subscribes ``base_scan`` (``sensor_msgs/LaserScan``); looks up the scan's frame in the
+map frame at the scan's stamp through tf (``map -> odom`` from this node, ``odom ->
+base_link`` from the base, ``base_link -> laser`` from the robot description); integrates
+the scan with :class:`bodyguards.platform.log_odds_mapper.LogOddsMapper`; publishes
+``map`` (latched) and ``map_metadata`` (latched) at most every ``map_update_interval``
+when the map changed, and serves ``dynamic_map``, as gmapping does. Odometry is taken as
+exact (no scan matching), so ``map -> odom`` is the identity, published once on
+``/tf_static``. README: "Stage-style platform".
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass
+
+import rospy
+import tf2_ros
+from nav_msgs.msg import MapMetaData, OccupancyGrid
+from nav_msgs.srv import GetMap, GetMapResponse
+from sensor_msgs.msg import LaserScan
+
+from bodyguards.platform.log_odds_mapper import LogOddsMapper, MapperConfig
+from bodyguards.ros import convert, params
+from bodyguards.ros.platform_util import caller, lookup_pose, transform_msg
+
+
+@dataclass(frozen=True)
+class MapperParams:
+    """The node's parameters (README: mapper_node)."""
+
+    map_frame: str
+    odom_frame: str
+    publish_map_to_odom: bool
+    map_update_interval: float
+    tf_timeout: float
+    config: MapperConfig
+
+
+def read_params() -> MapperParams:
+    """All of the node's parameters, checked."""
+    namespace = rospy.get_namespace().strip("/")
+    prefix = f"{namespace}/" if namespace else ""
+    max_range = params.get("max_usable_range", 0.0, float, minimum=0.0)
+    try:
+        config = MapperConfig(
+            resolution=params.get("resolution", 0.2, float, minimum=1e-6),
+            p_hit=params.get("p_hit", 0.7, float),
+            p_miss=params.get("p_miss", 0.4, float),
+            p_min=params.get("p_min", 0.12, float),
+            p_max=params.get("p_max", 0.97, float),
+            occupied_above=params.get("occupied_above", 0.6, float),
+            free_below=params.get("free_below", 0.45, float),
+            trinary=params.get("trinary", True, bool),
+            max_usable_range=max_range if max_range > 0 else math.inf,
+            extent=(params.get("xmin", -10.0, float), params.get("ymin", -10.0, float),
+                    params.get("xmax", 10.0, float), params.get("ymax", 10.0, float)),
+            grow_margin=params.get("grow_margin", 2.0, float, minimum=0.0),
+        )
+    except params.ParamError:
+        raise
+    except ValueError as err:  # a config's own check, naming the parameter
+        raise params.ParamError(f"~{err}") from None
+    return MapperParams(
+        map_frame=params.get("map_frame", f"{prefix}map", str),
+        odom_frame=params.get("odom_frame", f"{prefix}odom", str),
+        publish_map_to_odom=params.get("publish_map_to_odom", True, bool),
+        map_update_interval=params.get("map_update_interval", 1.0, float, minimum=0.0),
+        tf_timeout=params.get("tf_timeout", 0.2, float, minimum=0.0),
+        config=config,
+    )
+
+
+class MapperNode:
+    """The node: scans feed a :class:`LogOddsMapper`; a timer publishes the map."""
+
+    def __init__(self, p: MapperParams):
+        self.p = p
+        self.mapper = LogOddsMapper(p.config)
+        self.lock = threading.Lock()
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        if p.publish_map_to_odom:
+            self.tf_static.sendTransform(transform_msg(p.map_frame, p.odom_frame, (0.0, 0.0, 0.0), rospy.Time.now()))
+        self.stamp = rospy.Time(0)
+        self.published_version = -1
+        self.malformed = 0
+        latched = {"queue_size": 1, "latch": True}
+        self.pub_map = rospy.Publisher("map", OccupancyGrid, **latched)
+        self.pub_meta = rospy.Publisher("map_metadata", MapMetaData, **latched)
+        self.service = rospy.Service("dynamic_map", GetMap, self.on_get_map)
+        self.sub = rospy.Subscriber("base_scan", LaserScan, self.on_scan, queue_size=1)
+        period = p.map_update_interval if p.map_update_interval > 0 else 0.05
+        self.timer = rospy.Timer(rospy.Duration(period), lambda _event: self.publish())
+        rospy.loginfo("mapper_node: %s in %s at %g m/cell, map every %g s", self.sub.resolved_name, p.map_frame,
+                      p.config.resolution, p.map_update_interval)
+
+    def _bad(self, msg: LaserScan, why: str) -> None:
+        self.malformed += 1
+        rospy.logwarn_throttle(5.0, "%s: malformed scan from %s: %s; ignored (%d so far)", self.sub.resolved_name,
+                               caller(msg), why, self.malformed)
+
+    def on_scan(self, msg: LaserScan) -> None:
+        """One scan: find where it was taken, integrate it."""
+        frame = msg.header.frame_id
+        if not frame:
+            self._bad(msg, "empty header.frame_id")
+            return
+        geometry = (msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max)
+        if not all(math.isfinite(v) for v in geometry) or msg.range_max <= 0 or not msg.ranges:
+            self._bad(msg, f"angle_min {msg.angle_min}, angle_increment {msg.angle_increment}, range "
+                           f"[{msg.range_min}, {msg.range_max}], {len(msg.ranges)} ranges")
+            return
+        pose, why = lookup_pose(self.buffer, self.p.map_frame, frame, msg.header.stamp, self.p.tf_timeout)
+        if pose is None:
+            rospy.logwarn_throttle(5.0, "%s: no pose for the scan from %s at %.3f s: %s; skipped",
+                                   self.sub.resolved_name, caller(msg), msg.header.stamp.to_sec(), why)
+            return
+        try:
+            with self.lock:
+                self.mapper.integrate(pose, msg.ranges, msg.angle_min, msg.angle_increment, msg.range_min,
+                                      msg.range_max)
+                self.stamp = msg.header.stamp
+        except (ValueError, TypeError) as err:
+            self._bad(msg, str(err))
+            return
+        if self.p.map_update_interval <= 0:
+            self.publish()
+
+    def _map_msg(self) -> OccupancyGrid:
+        grid = self.mapper.grid()
+        msg = convert.grid_msg(grid, self.p.map_frame, self.stamp.to_sec())
+        msg.header.stamp = msg.info.map_load_time = self.stamp
+        return msg
+
+    def publish(self) -> None:
+        """Publishes ``map`` and ``map_metadata`` if the map changed since last time."""
+        with self.lock:
+            if self.mapper.version == self.published_version:
+                return
+            self.published_version = self.mapper.version
+            msg = self._map_msg()
+        self.pub_map.publish(msg)
+        self.pub_meta.publish(msg.info)
+
+    def on_get_map(self, _request) -> GetMapResponse:
+        """``dynamic_map``: the current map."""
+        with self.lock:
+            return GetMapResponse(map=self._map_msg())
+
+
+def main() -> int:
+    """Entry point of ``scripts/mapper_node``."""
+    rospy.init_node("mapper")
+    try:
+        MapperNode(read_params())
+    except params.ParamError as err:
+        rospy.logfatal("mapper_node: %s", err)
+        return 1
+    rospy.spin()
+    return 0
