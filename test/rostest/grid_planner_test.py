@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """End-to-end check of the grid planner (nodelet or node) on a tiny hand-worked map.
 
 The map (20 x 10 cells of 0.5 m, origin (-2, -1), row 0 at the origin) is free except a
@@ -211,6 +211,34 @@ class GridPlannerTest(unittest.TestCase):
             near = [(cx + dx, cy + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
                     if 0 <= cx + dx < W and 0 <= cy + dy < H]
             self.assertTrue(any(value(safe, c) < 0 for c in near), f"({cx}, {cy}) is no safe-map frontier")
+
+    # ---- the same answers as the Python core ------------------------------------
+
+    def test_layers_and_paths_equal_the_python_core(self) -> None:
+        """What the embedded simulator's operator computes, the nodelet publishes and serves."""
+        import numpy as np
+
+        from bodyguards import core
+        from bodyguards.strategy.holes import fill_unknown_holes
+        from bodyguards.strategy.operator import OperatorParams, safe_operator_map
+
+        grid = core.GridMap(np.array(cells(), np.int8).reshape(H, W), RES, (OX, OY))
+        adversaries = [core.Adversary((center(ADVERSARY).x, center(ADVERSARY).y), 1.0)]
+        expected = safe_operator_map(grid, adversaries, OperatorParams(risk_range=1.0, sample_step=0.5,
+                                                                       min_cluster_size=2))
+        np.testing.assert_array_equal(np.array(self.latest["safe_map"].data).reshape(H, W), expected.grid.data)
+        zones = np.array(self.latest["potential_risk_zones"].data).reshape(H, W) > 0
+        np.testing.assert_array_equal(zones, expected.zones)
+        fronts = core.frontiers(fill_unknown_holes(grid, OperatorParams().hole_area), min_cluster_size=2)
+        published = self.latest["frontiers"].frontiers
+        got = sorted((f.size, cell_of(f.representative.x, f.representative.y)) for f in published)
+        self.assertEqual(got, sorted((f.size, tuple(f.representative_cell)) for f in fronts))
+        for mode, traversal in ((PlanPathRequest.KNOWN_ONLY, core.Traversal.KNOWN_FREE),
+                                (PlanPathRequest.UNKNOWN_FREE, core.Traversal.UNKNOWN_FREE)):
+            res = self.request(mode)
+            path = core.astar(grid, (center(START).x, center(START).y), (center(GOAL).x, center(GOAL).y), traversal)
+            self.assertTrue(res.found and path.found)
+            self.assertAlmostEqual(res.length, path.length, places=6)
 
     # ---- plan_path --------------------------------------------------------------
 
