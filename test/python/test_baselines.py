@@ -21,6 +21,7 @@ from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot, Ti
 from bodyguards.strategy.baselines.tare import TareParams, TareRobot, exploration_tour
 from bodyguards.strategy.operator import OperatorParams, plan_operator, safe_operator_map
 from bodyguards.strategy.returns import ReturnParams
+from bodyguards.strategy.robot import BodyGuardsRobot
 from conftest import ascii_grid
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
@@ -241,6 +242,14 @@ def _returning_robot(strategy, news: bool = True, far_adversary_only: bool = Fal
     return view, decision.target, CONTACT + length / 0.5
 
 
+def test_bodyguards_returns_to_a_waiting_operator_with_news_that_moves_it():
+    robot = BodyGuardsRobot()
+    view, target, arrival = _returning_robot(robot)
+    plan = robot.plan(arrival + 1.0, view)
+    assert plan.mode == "return"
+    assert math.dist(plan.target, target) < 0.71  # where the operator waits
+
+
 def test_etc_does_not_return_while_the_operator_walks_and_returns_when_it_waits():
     robot = EventTriggeredRobot()
     view, target, arrival = _returning_robot(robot)
@@ -253,8 +262,10 @@ def test_etc_does_not_return_while_the_operator_walks_and_returns_when_it_waits(
 
 
 @pytest.mark.parametrize("news, far_adversary_only", [(False, False), (True, True)])
-def test_etc_does_not_return_to_a_waiting_operator_without_news_that_moves_it(news, far_adversary_only):
-    robot = EventTriggeredRobot()
+@pytest.mark.parametrize("make_robot", [EventTriggeredRobot, BodyGuardsRobot])
+def test_no_return_to_a_waiting_operator_without_news_that_moves_it(news, far_adversary_only, make_robot):
+    # The same rule in ETC and in BodyGuards' return to a waiting operator.
+    robot = make_robot()
     view, _, arrival = _returning_robot(robot, news=news, far_adversary_only=far_adversary_only)
     assert robot.plan(arrival + 1.0, view).mode != "return"
 

@@ -53,7 +53,8 @@ def test_a_robot_merges_a_peer_packet_like_the_simulator_exchange():
     np.testing.assert_array_equal(b.knowledge.grid.data, expected.grid.data)
     np.testing.assert_array_equal(b.knowledge.cleared, expected.cleared)
     assert list(b.knowledge.adversaries.values()) == [core.Adversary((2.5, 2.5), 3.0)]
-    assert b.operator_news == a.operator_news and b.last_operator_contact == 1.5
+    assert b.operator_news == a.operator_news
+    assert b.last_operator_contact == 0.0  # relayed news is no exchange of its own with the operator
     assert b.peer_plans["robot_0"] == (2.0, a.plan)
     assert b.peers["robot_0"].position == a.position
     assert b.peers["robot_0"].appointments == {"robot_1": ((4.5, 0.5), 30.0)}  # ring meetings travel too

@@ -13,7 +13,7 @@ from bodyguards.sim.engine import SimConfig, Simulation
 from bodyguards.sim.knowledge import Knowledge
 from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.safety import SafetyMonitor
-from bodyguards.sim.strategy_api import MissionParams
+from bodyguards.sim.strategy_api import MissionParams, Plan
 from conftest import ascii_grid
 
 ROOMS = ascii_grid([
@@ -147,3 +147,27 @@ def test_mapped_is_not_cleared_and_detection_matches_clearing():
     other = Knowledge.unknown_like(long_hall)
     other.merge_from(k)
     assert other.cleared[1, 4] and not other.cleared[1, 9]
+
+
+class _StayPut:
+    name = "stay"
+
+    def plan_robot(self, t, robot):
+        return Plan()
+
+    def plan_operator(self, t, operator):
+        return Plan((), "wait")
+
+
+def test_robots_share_operator_news_but_each_keeps_its_own_operator_contact_time():
+    # robot_0 is near the operator; robot_1 hears robot_0 but not the operator.
+    sim = Simulation(ROOMS, (1.5, 1.5), [(2.5, 2.5), (4.5, 3.5)], [], _params((9.5, 1.5), comm_range=3.0),
+                     _StayPut(), SimConfig(time_limit=60.0))
+    first, second = sim.robots
+    while sim.t < 4.25:
+        sim.step()
+    assert "operator" in first.view.contacts and "operator" not in second.view.contacts
+    assert "robot_0" in second.view.contacts
+    assert first.view.last_operator_contact == pytest.approx(4.0)  # exchanges every 2 s
+    assert second.view.operator_news == first.view.operator_news  # the news travels on ...
+    assert second.view.last_operator_contact == 0.0               # ... the contact does not

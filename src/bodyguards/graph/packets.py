@@ -248,7 +248,8 @@ def apply_packet(view: AgentView, packet: Packet, ids: AdversaryIds) -> int:
     news = packet.operator_news
     if news is not None:
         view.operator_news = _newest(view.operator_news, news)
-        view.last_operator_contact = max(view.last_operator_contact, news.time)
+    if packet.sender == OPERATOR:  # only the robot's own exchanges with the operator count
+        view.last_operator_contact = max(view.last_operator_contact, packet.stamp)
     if packet.sender != OPERATOR:
         view.peer_plans[packet.sender] = (packet.stamp, packet.plan)
         view.peers[packet.sender] = PeerNews(packet.stamp, packet.position, packet.plan, dict(packet.appointments))

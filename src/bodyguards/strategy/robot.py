@@ -19,6 +19,7 @@ from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
+from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import adopt_postponed, can_make, keep_appointments, next_appointment, ring_meeting
@@ -288,14 +289,18 @@ class BodyGuardsRobot:
         )
         self._timing(robot, "return_opt", t0)
         best = decision.best
-        if best is not None and (decision.should_return or waiting or explore.mode == "idle"):
+        # A waiting operator moves on only with news that gives it a new temporary goal
+        # (eq:temporary-h-goal on its map after the exchange); other returns to it are wasted.
+        useful = (waiting or explore.mode == "idle") and news_moves_operator(
+            t, robot, self.return_params.operator_params(), estimate)
+        if best is not None and (decision.should_return or useful):
             prefix = list(explore.waypoints[: best.robot_index])
             start = prefix[-1] if prefix else robot.position
             leg = core.astar(robot.knowledge.grid, start, best.meeting_point)
             if leg.found and self._keeps_appointment(robot, best.meeting_point, best.meeting_time, postpone):
                 mem["meeting_time"] = best.meeting_time
                 return Plan(tuple(prefix) + leg.waypoints, "return", best.meeting_point)
-        if waiting and robot.knowledge.version != mem.get("shared_version"):
+        if waiting and useful:
             # The operator waits for news that, by the estimate, does not move it yet; it may
             # still clear its way. Bring it (event-triggered, as a fallback), even if that
             # makes the robot late for its next meeting: the operator comes first.

@@ -24,8 +24,7 @@ from typing import Optional
 
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
-from bodyguards.strategy.operator import OperatorParams, plan_operator
-from bodyguards.strategy.returns import merge_maps
+from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams, estimate_operator
 
 
@@ -45,23 +44,6 @@ def operator_waiting(robot: AgentView, t: float) -> bool:
     """True when the operator is estimated to have reached its temporary goal by time ``t`` [s]."""
     estimate = estimate_operator(robot, t)
     return estimate is not None and estimate[2] <= t
-
-
-def news_moves_operator(t: float, robot: AgentView, params: OperatorParams) -> bool:
-    """True when the robot's map would send the operator, standing at its estimated position, elsewhere.
-
-    The operator's map after an exchange is modelled as what the robot gave it at their last
-    exchange (``memory["operator_view"]``) with the robot's known cells on top; before any
-    exchange, everything the robot knows is news.
-    """
-    estimate = estimate_operator(robot, t)
-    view = robot.memory.get("operator_view")
-    if estimate is None or view is None:
-        return True
-    position = estimate[0]
-    merged = merge_maps(view, robot.knowledge.risk_view())
-    decision = plan_operator(position, merged, robot.knowledge.adversary_list(), robot.params.goal, params)
-    return bool(decision.path) and math.dist(decision.target, position) > 1.5 * merged.resolution
 
 
 def return_to_temporary_goal(t: float, robot: AgentView) -> Optional[Plan]:
@@ -103,7 +85,7 @@ class EventTriggeredRobot(BodyGuardsRobot):
             return explore
         mem["etc_next_check"] = t + self.params.return_period
         mem["etc_checked_version"] = robot.knowledge.version
-        if not news_moves_operator(t, robot, self.return_params.operator_params()):
+        if not news_moves_operator(t, robot, self.return_params.operator_params(), estimate_operator(robot, t)):
             return explore
         back = return_to_temporary_goal(t, robot)
         return back if back is not None else explore
@@ -113,8 +95,8 @@ class TimeTriggeredRobot(BodyGuardsRobot):
     """TTC: BodyGuards exploration; returns every ``period`` seconds since the last operator contact.
 
     Args:
-        period: time between returns [s], > 0; counted from the last exchange with the
-            operator the robot knows of (its own, or one a peer told it about).
+        period: time between returns [s], > 0; counted from the robot's own last exchange
+            with the operator.
         params: robot parameters.
     """
 
