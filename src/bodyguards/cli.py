@@ -7,6 +7,8 @@ import sys
 
 from bodyguards import __version__
 
+TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "ttc", "nprz")  # the methods of Table I
+
 
 def _positive_int(text: str) -> int:
     value = int(text)
@@ -26,6 +28,29 @@ def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
             raise argparse.ArgumentTypeError(f"grid {item!r} is smaller than 8x8")
         grids.append((w, h))
     return tuple(grids)
+
+
+def _failure(text: str):
+    from bodyguards.world.faults import parse_failure
+
+    try:
+        return parse_failure(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def _probability(text: str) -> float:
+    value = float(text)
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
+    return value
+
+
+def _metres(text: str) -> float:
+    value = float(text)
+    if not (value >= 0.0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 [m], got {text}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -49,21 +74,59 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--sim-time", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
     sim.add_argument("--json", action="store_true")
 
+    _add_experiments(suites)
+
+    from bodyguards.bench import safety_bench
+
+    safety_bench.add_parser(suites)
+
     run = commands.add_parser("run", help="run one mission in the embedded simulator")
-    run.add_argument("mission", help="mission YAML file")
+    run.add_argument("mission", help="mission YAML file, or generated:SEED for the safety bench's world of SEED")
     run.add_argument("--method", default="bodyguards", choices=sorted(_methods()))
     run.add_argument("--robots", type=_positive_int, default=None, help="overrides the mission's count")
     run.add_argument("--seed", type=int, default=0)
     run.add_argument("--out", default="results", help="output folder (summary.json)")
     run.add_argument("--comm-range", type=float, default=None, help="[m], inf for full communication")
     run.add_argument("--operator-speed", type=float, default=None, help="[m/s]")
+    run.add_argument("--time-limit", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
     run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")
+    faults = run.add_argument_group("faults (replace the mission's faults: keys)")
+    faults.add_argument("--fail", action="append", type=_failure, default=None, metavar="ROBOT@TIME",
+                        help="robot ROBOT stops and falls silent at TIME [s] (repeatable)")
+    faults.add_argument("--packet-loss", type=_probability, default=None, metavar="P",
+                        help="each exchange attempt is lost with probability P (retried while in range)")
+    faults.add_argument("--pose-noise", type=_metres, default=None, metavar="M",
+                        help="robots' pose error on their local maps, within M [m]")
+    faults.add_argument("--range-noise", type=_metres, default=None, metavar="M",
+                        help="each scan's sensing range is off by up to M [m]")
 
     check = commands.add_parser("check", help="load and validate a mission; print what it holds")
     check.add_argument("mission", help="mission YAML file")
     return parser
+
+
+def _add_experiments(suites) -> None:
+    from bodyguards.bench import options
+
+    table1 = suites.add_parser("table1", help="the paper's Table I: methods x worlds x team sizes x seeds")
+    table1.add_argument("--methods", type=options.comma_list, default=list(TABLE1_METHODS),
+                        help=f"comma-separated method names (default {','.join(TABLE1_METHODS)})")
+    table1.add_argument("--worlds", type=options.comma_list, default=["office", "cave"],
+                        help="world names in worlds/ or mission YAML paths (default office,cave)")
+    table1.add_argument("--robots", type=options.positive_int_list, default=[1, 2],
+                        help="team sizes, one per case (default 1,2: Case1, Case2)")
+    options.add_sweep_arguments(table1, seeds=5, out="results/table1")
+
+    sens = suites.add_parser("sensitivity", help="the paper's sensitivity study: velocity ratio or comm range")
+    sens.add_argument("--param", required=True, choices=["velocity-ratio", "comm-range"])
+    sens.add_argument("--values", type=options.positive_float_list, default=None,
+                      help="swept values (default 0.1,0.2,...,1.0 or 1,2,5,10,20,50,100,200 [m])")
+    sens.add_argument("--world", default="office", help="world name in worlds/ or mission YAML (default office)")
+    sens.add_argument("--method", default="bodyguards")
+    sens.add_argument("--robots", type=_positive_int, default=1, help="team size (default 1)")
+    options.add_sweep_arguments(sens, seeds=3, out="results/sensitivity")
 
 
 def _methods():
@@ -83,6 +146,18 @@ def main(argv: list[str] | None = None) -> int:
         from bodyguards.bench import sim_bench
 
         return sim_bench.main(args)
+    if args.command == "bench" and args.suite == "table1":
+        from bodyguards.bench import table1
+
+        return table1.main(args)
+    if args.command == "bench" and args.suite == "safety":
+        from bodyguards.bench import safety_bench
+
+        return safety_bench.main(args)
+    if args.command == "bench" and args.suite == "sensitivity":
+        from bodyguards.bench import sensitivity
+
+        return sensitivity.main(args)
     from bodyguards.sim import command
 
     if args.command == "run":

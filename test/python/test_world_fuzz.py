@@ -1,4 +1,8 @@
-"""Fuzzing: any Stage world text or mission mapping either loads or raises WorldError."""
+"""Fuzzing: any Stage world, map_server map or mission either loads or raises WorldError at file:line.
+
+Several thousand generated inputs in all (``max_examples`` per test below); nothing but the
+project's own error may escape, and every error names a file and a line in it.
+"""
 
 from __future__ import annotations
 
@@ -13,9 +17,12 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from bodyguards.world import WorldError, load_mission, load_stage_world
+from bodyguards.world import WorldError, load_map_yaml, load_mission, load_stage_world
 
-SETTINGS = settings(max_examples=75, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+def _settings(examples: int):
+    return settings(max_examples=examples, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 STAGE_VOCABULARY = [
     "model", "floorplan", "position", "ranger", "sensor", "laser", "window", "robot", "define", "include",
@@ -45,8 +52,15 @@ def folder(tmp_path_factory) -> Path:
 
 
 def load_or_world_error(path: Path, loader) -> None:
-    with contextlib.suppress(WorldError):
+    """Loads ``path``, or checks that the WorldError raised names a file and a line in it."""
+    try:
         loader(path)
+    except WorldError as err:
+        assert err.path is not None and err.line is not None and err.line >= 1, repr(str(err))
+        assert str(err).startswith(f"{err.path.name}:{err.line}: "), str(err)
+        with contextlib.suppress(OSError):
+            data = err.path.read_bytes()
+            assert err.line <= data.count(b"\n") + data.count(b"\r") + 1, str(err)  # a line of the file
 
 
 VALID_FLOORPLAN = 'floorplan( bitmap "room.pgm" size [ 4 2 0.5 ] pose [ 2 1 0 0 ] )\n'
@@ -57,7 +71,7 @@ token_soup = st.tuples(
 stage_text = st.text(alphabet=st.sampled_from(list('()[]"# \n\t.-+_eE0123456789abfmlopr\x00\u00e9\r')), max_size=120)
 
 
-@SETTINGS
+@_settings(1600)
 @given(text=st.one_of(token_soup, stage_text))
 def test_stage_text_loads_or_raises_world_error(folder, text):
     path = folder / "fuzz.world"
@@ -65,7 +79,7 @@ def test_stage_text_loads_or_raises_world_error(folder, text):
     load_or_world_error(path, load_stage_world)
 
 
-@settings(max_examples=40, deadline=None)
+@_settings(600)
 @given(data=st.binary(max_size=160))
 def test_stage_bytes_load_or_raise_world_error(folder, data):
     path = folder / "fuzz.world"
@@ -111,7 +125,7 @@ def missions(draw):
     return doc
 
 
-@SETTINGS
+@_settings(1000)
 @given(doc=st.one_of(missions(), missions(), missions(), values))
 def test_mission_mappings_load_or_raise_world_error(folder, doc):
     path = folder / "mission.yaml"
@@ -119,7 +133,7 @@ def test_mission_mappings_load_or_raise_world_error(folder, doc):
     load_or_world_error(path, load_mission)
 
 
-@settings(max_examples=40, deadline=None)
+@_settings(800)
 @given(text=st.text(alphabet=st.sampled_from(list("{}[]:-,&*!? \n\t'\"#|>abc01.~")), max_size=80))
 def test_mission_text_loads_or_raises_world_error(folder, text):
     path = folder / "mission.yaml"
@@ -131,3 +145,80 @@ def test_a_valid_fuzz_mission_loads(folder):
     path = folder / "ok.yaml"
     path.write_text("world: room.world\nresolution: 0.5\nstart: [0.5, 0.5]\ngoal: [3.5, 1.5]\nrobots: 1\n")
     assert load_mission(path).start_poses == ((0.5, 0.5, 0.0),)
+
+
+MAP_KEYS = {
+    "image": st.sampled_from(["map.png", "room.pgm", "nope.png", "fuzz.img", "", 7, None, ["map.png"]]),
+    "resolution": st.one_of(st.sampled_from([0.5, 0.05, 0, -1, 1e-9, 1e300, math.inf, math.nan, "x", True]),
+                            st.floats(0.01, 5.0)),
+    "origin": st.one_of(st.tuples(st.floats(-10, 10), st.floats(-10, 10), st.sampled_from([0.0, 0, 1.57]))
+                        .map(list), values),
+    "negate": st.sampled_from([0, 1, 2, 0.0, True, "0", None]),
+    "occupied_thresh": st.one_of(st.floats(-0.5, 1.5), scalars),
+    "free_thresh": st.one_of(st.floats(-0.5, 1.5), scalars),
+    "mode": st.sampled_from(["trinary", "scale", "raw", "Trinary", "", 3]),
+}
+VALID_MAP = {"image": "map.png", "resolution": 0.5, "origin": [0.0, 0.0, 0.0], "negate": 0,
+             "occupied_thresh": 0.65, "free_thresh": 0.196}
+
+
+@st.composite
+def map_docs(draw):
+    """A valid map_server YAML with a few keys dropped, replaced or added."""
+    doc = dict(VALID_MAP)
+    for key in draw(st.lists(st.sampled_from(sorted(VALID_MAP)), unique=True, max_size=1)):
+        del doc[key]
+    for key in draw(st.lists(st.sampled_from(sorted(MAP_KEYS)), unique=True, max_size=3)):
+        doc[key] = draw(MAP_KEYS[key])
+    if draw(st.sampled_from([False] * 9 + [True])):
+        doc[draw(st.text(min_size=1, max_size=5))] = draw(values)
+    return doc
+
+
+@_settings(900)
+@given(doc=st.one_of(map_docs(), map_docs(), values), resolution=st.sampled_from([None, None, 0.25, 1.0]))
+def test_map_server_yaml_loads_or_raises_world_error(folder, doc, resolution):
+    path = folder / "fuzz_map.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    load_or_world_error(path, lambda p: load_map_yaml(p, resolution))
+
+
+@_settings(500)
+@given(text=st.text(alphabet=st.sampled_from(list("{}[]:-,&*!? \n\t'\"#|>abcgimnpero01.5~")), max_size=100))
+def test_map_server_text_loads_or_raises_world_error(folder, text):
+    path = folder / "fuzz_map.yaml"
+    path.write_text("image: map.png\n" + text if text.startswith("r") else text)
+    load_or_world_error(path, load_map_yaml)
+
+
+PGM = b"P5\n4 2\n255\n" + bytes([0, 255, 128, 7, 255, 255, 0, 0])
+PNG = cv2.imencode(".png", np.full((3, 5), 200, np.uint8))[1].tobytes()
+
+
+@_settings(600)
+@given(base=st.sampled_from([PGM, PNG, b"P5\n999999 999999\n255\n", b"P2\n2 2\n255\n0 1 2 3\n", b""]),
+       cut=st.integers(0, 80), noise=st.binary(max_size=24), at=st.integers(0, 80))
+def test_map_images_load_or_raise_world_error(folder, base, cut, noise, at):
+    (folder / "fuzz.img").write_bytes(base[:cut][:at] + noise + base[:cut][at:])
+    path = folder / "fuzz_img.yaml"
+    path.write_text("image: fuzz.img\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                    "free_thresh: 0.196\n")
+    load_or_world_error(path, load_map_yaml)
+
+
+@pytest.mark.parametrize("loader", [load_mission, load_map_yaml])
+def test_yaml_is_read_with_the_safe_loader_only(folder, loader):
+    marker = folder / "pwned"
+    path = folder / "evil.yaml"
+    path.write_text(f"world: !!python/object/apply:os.system ['touch {marker}']\nimage: x\n")
+    with pytest.raises(WorldError) as err:
+        loader(path)
+    assert err.value.line == 1 and "invalid YAML" in str(err.value)
+    assert not marker.exists()
+
+
+def test_missing_keys_point_at_the_document(folder):
+    path = folder / "partial.yaml"
+    path.write_text("# a comment\n\nworld: room.world\nresolution: 0.5\nstart: [0.5, 0.5]\ngoal: [3.5, 1.5]\n")
+    with pytest.raises(WorldError, match=r"^partial.yaml:3: robots: missing$"):
+        load_mission(path)

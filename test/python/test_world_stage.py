@@ -296,7 +296,7 @@ def test_load_errors_name_file_and_line(tmp_path, text, line, message):
 
 
 def test_world_without_floorplan_and_bad_resolution_argument(tmp_path):
-    with pytest.raises(WorldError, match=r"^w\.world: no floorplan"):
+    with pytest.raises(WorldError, match=r"^w\.world:1: no floorplan"):
         load_stage_world(write(tmp_path, "w.world", "position( pose [ 0 0 0 0 ] )\n"))
     path = floorplan_world(tmp_path, room_image())
     for bad in (0, -0.1, float("nan"), "x"):

@@ -5,14 +5,21 @@ Topics (frame ``map``): ``/<agent>/map`` (``nav_msgs/OccupancyGrid``, on change,
 (``nav_msgs/Path``, on change), ``/adversaries`` (``visualization_msgs/MarkerArray``: every
 adversary known to any agent and its risk range, on change) and ``/events``
 (``bodyguards/CommEvent``). The bag is closed, and so indexed and readable, however the run
-ends: normally, by an exception or by Ctrl-C.
+ends: normally, by an exception, by Ctrl-C or SIGTERM (raised as ``KeyboardInterrupt``);
+SIGINT and SIGTERM wait while it closes. Every ``flush_period`` of simulated time the messages
+so far go to disk as a complete chunk, so that after a SIGKILL or a crash ``rosbag reindex``
+recovers every message up to the last flush.
 """
 
 from __future__ import annotations
 
 import math
+import signal
+import struct
+import threading
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Dict, Optional, Tuple
+from typing import Dict, Iterator, Optional, Tuple
 
 import numpy as np
 from rosbags.rosbag1 import Writer
@@ -22,6 +29,8 @@ from bodyguards.sim.engine import Simulation
 
 MSG_DIR = Path(__file__).resolve().parents[3] / "msg"
 FRAME = "map"
+FILE_HEADER_POS = 13  # after "#ROSBAG V2.0\n"
+FILE_HEADER_PADDING = 4096  # rosbag pads the file header record's data to this many bytes
 TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": mission time t is stamped t + 1 s
 
 
@@ -50,17 +59,74 @@ def _ros_definition(msgtype: str) -> Tuple[Optional[str], Optional[str]]:
         return None, None
 
 
+class _Writer(Writer):
+    """``rosbags``' writer with the file header record laid out as ``rosbag`` writes it.
+
+    ``rosbag`` makes that record 4104 bytes long (its data padded to 4096 bytes), ``rosbags``
+    4096; ``rosbag reindex`` rewrites the record in place when it is done and, on a bag from
+    ``rosbags``, would overwrite the first 8 bytes of the first chunk. Here the data is padded
+    as ``rosbag`` pads it, when the bag is opened and again after ``rosbags`` rewrote the record
+    on closing.
+    """
+
+    def open(self) -> None:
+        super().open()
+        assert self.bio is not None
+        self.bio.close()  # opened write-only: reopen to read the header's length back
+        self.bio = self.path.open("r+b")
+        self.bio.seek(0, 2)
+        self.bio.write(b" " * 8)  # the 8 bytes rosbag's record is longer by
+        self._pad_file_header(self.bio)
+
+    def close(self) -> None:
+        super().close()
+        with self.path.open("r+b") as bio:
+            self._pad_file_header(bio)
+
+    @staticmethod
+    def _pad_file_header(bio) -> None:
+        end = bio.tell()
+        bio.seek(FILE_HEADER_POS)
+        header_length = struct.unpack("<L", _read_exactly(bio, 4))[0]
+        bio.seek(FILE_HEADER_POS + 4 + header_length)
+        bio.write(struct.pack("<L", FILE_HEADER_PADDING - header_length))
+        bio.seek(end)
+
+
+def _read_exactly(bio, size: int) -> bytes:
+    data = bio.read(size)
+    if len(data) != size:
+        raise OSError(f"bag file header: expected {size} bytes, got {len(data)}")
+    return data
+
+
 class MissionBag:
     """Records a :class:`Simulation` into a ROS 1 bag as it runs.
 
     Use as a context manager around ``sim.run()``; it registers itself as a step listener.
+
+    Args:
+        path: the bag to write (replaced if it exists).
+        sim: the simulation to record.
+        map_period: smallest gap between two maps of one agent [s of simulated time].
+        pose_period: gap between poses [s of simulated time].
+        flush_period: gap between flushes to disk [s of simulated time].
+
+    Attributes:
+        flushed: messages per topic on disk as of the last flush.
+        flushed_at: simulated time of the last flush [s] (None before the first).
     """
 
-    def __init__(self, path: Path, sim: Simulation, map_period: float = 5.0, pose_period: float = 0.5):
+    def __init__(self, path: Path, sim: Simulation, map_period: float = 5.0, pose_period: float = 0.5,
+                 flush_period: float = 1.0):
         self.path = Path(path)
         self.sim = sim
         self.map_period = map_period
         self.pose_period = pose_period
+        self.flush_period = flush_period
+        self.flushed: Dict[str, int] = {}
+        self.flushed_at: Optional[float] = None
+        self._written: Dict[str, int] = {}
         self._store = _typestore()
         self._writer: Optional[Writer] = None
         self._conns: Dict[str, object] = {}
@@ -75,22 +141,32 @@ class MissionBag:
     def __enter__(self) -> MissionBag:
         if self.path.exists():
             self.path.unlink()
-        self._writer = Writer(self.path)
+        self._writer = _Writer(self.path)
         self._writer.open()
         self.sim.listeners.append(self.record)
         self.record(self.sim)
         return self
 
     def __exit__(self, *exc) -> None:
-        try:
-            if self._writer is not None:
-                self.record(self.sim, final=True)
-        finally:
-            if self.record in self.sim.listeners:
-                self.sim.listeners.remove(self.record)
-            if self._writer is not None:
-                self._writer.close()
-                self._writer = None
+        with _signals_held():
+            try:
+                if self._writer is not None:
+                    self.record(self.sim, final=True)
+            finally:
+                if self.record in self.sim.listeners:
+                    self.sim.listeners.remove(self.record)
+                if self._writer is not None:
+                    self._writer.close()
+                    self._writer = None
+
+    def flush(self) -> None:
+        """Writes the messages so far to disk as a complete chunk (``rosbag reindex`` finds it)."""
+        assert self._writer is not None and self._writer.bio is not None
+        with _signals_held():
+            self._writer.write_chunk(self._writer.chunks[-1])
+            self._writer.bio.flush()
+        self.flushed = dict(self._written)
+        self.flushed_at = self.sim.t
 
     # ---- messages ------------------------------------------------------------------
     def _t(self, name: str, **fields):
@@ -120,6 +196,7 @@ class MissionBag:
                 topic, msgtype, typestore=self._store, msgdef=msgdef, md5sum=md5, callerid="/bodyguards_sim")
         stamp_ns = round((t + TIME_OFFSET_S) * 1e9)
         self._writer.write(self._conns[topic], stamp_ns, self._store.serialize_ros1(msg, msgtype))
+        self._written[topic] = self._written.get(topic, 0) + 1
 
     def _grid_msg(self, grid, t: float):
         info = self._t(
@@ -191,3 +268,19 @@ class MissionBag:
                                            y=float(event.position[1]), z=0.0))
             self._write("/events", "bodyguards/msg/CommEvent", msg, event.time)
         self._events_written = len(sim.events)
+        if not final and (self.flushed_at is None or t - self.flushed_at >= self.flush_period):
+            self.flush()
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """SIGINT and SIGTERM wait until the block is done (a bag half closed is no bag at all)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import signal
 import sys
@@ -13,6 +14,7 @@ from typing import Callable, Dict
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
+from bodyguards.strategy.baselines.methods import BASELINES
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.strategy.robot import RobotParams
 
@@ -21,7 +23,13 @@ METHODS: Dict[str, Callable[[], object]] = {
     # Ring meetings on (subsubsec:ring): implemented, not yet tuned to pay off.
     "bodyguards-ring": lambda: BodyGuardsStrategy(robot=RobotParams(ring=True)),
     "reference": ReferenceStrategy,
+    **BASELINES,  # Table I: tare, poi, fsmp, etc, ttc, nprz
 }
+
+
+GENERATED = "generated:"  # `bodyguards run generated:SEED`: the safety bench's world of that seed
+# Mission outcomes; anything else (an interrupted run) makes `bodyguards run` exit with status 1.
+OUTCOMES = ("reached", "unreachable", "stranded", "timeout")
 
 
 def _load(path: str):
@@ -29,10 +37,39 @@ def _load(path: str):
     from bodyguards.world.mission import load_mission
 
     try:
+        if path.startswith(GENERATED):
+            return _generated(path[len(GENERATED):])
         return load_mission(path)
     except (WorldError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return None
+
+
+def _generated(seed: str):
+    from bodyguards.world.errors import WorldError
+    from bodyguards.world.generate_mission import generated_mission
+
+    try:
+        return generated_mission(int(seed))
+    except ValueError:
+        raise WorldError(f"expected {GENERATED}SEED with a whole number SEED, got {GENERATED}{seed}") from None
+
+
+def mission_faults(mission, args):
+    """The mission's faults with those given on the command line in their place.
+
+    ``--fail`` (repeatable) replaces the mission's list of failures; ``--packet-loss``,
+    ``--pose-noise`` and ``--range-noise`` replace the mission's values.
+    """
+    spec = mission.faults
+    changes = {}
+    if getattr(args, "fail", None):
+        changes["failures"] = tuple(args.fail)
+    for name in ("packet_loss", "pose_noise", "range_noise"):
+        value = getattr(args, name, None)
+        if value is not None:
+            changes[name] = value
+    return dataclasses.replace(spec, **changes) if changes else spec
 
 
 def check_main(args) -> int:
@@ -69,9 +106,15 @@ def run_main(args) -> int:
     if mission is None:
         return 1
     strategy = METHODS[args.method]()
+    if getattr(args, "time_limit", None) is not None:
+        if not args.time_limit > 0:
+            print(f"error: --time-limit: must be > 0, got {args.time_limit:g}", file=sys.stderr)
+            return 1
+        mission = dataclasses.replace(mission, time_limit=float(args.time_limit))
     try:
         sim = build_simulation(mission, strategy, seed=args.seed, robots=args.robots,
-                               comm_range=args.comm_range, operator_speed=args.operator_speed)
+                               comm_range=args.comm_range, operator_speed=args.operator_speed,
+                               faults=mission_faults(mission, args))
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 1
@@ -101,7 +144,7 @@ def run_main(args) -> int:
     print(format_summary(result))
     for path in written:
         print(f"wrote {path}")
-    return 0 if result["status"] in ("reached", "unreachable", "timeout") else 1
+    return 0 if result["status"] in OUTCOMES else 1
 
 
 def _terminate(signum, frame) -> None:
@@ -131,6 +174,7 @@ def format_summary(result: dict) -> str:
 
     rows = [
         ("status", result["status"]),
+        ("success (reached safely)", "yes" if result["success"] else "no"),
         ("method", result["method"]),
         ("robots", result["robots"]),
         ("find time [s]", result["find_time_s"]),
@@ -142,6 +186,8 @@ def format_summary(result: dict) -> str:
         ("operator received [m2]", result["operator_received_area_m2"]),
         ("min adversary clearance [m]", result["min_adversary_clearance_m"]),
         ("safety violations", result["safety_violations"]),
+        ("failed robots", ", ".join(f"{f['robot']} at {f['time_s']:g} s" for f in result["failed_robots"]) or None),
+        ("lost exchanges", result["lost_exchanges"]),
         ("sim / wall time [s]", f"{result['sim_time_s']:.0f} / {result['wall_time_s']:.2f}"),
     ]
     return "\n".join(f"{k:<28} {fmt(v)}" for k, v in rows)

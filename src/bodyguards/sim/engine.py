@@ -11,6 +11,7 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.sim import comm
+from bodyguards.sim.faults import FaultModel, cell_shift, registered_scan
 from bodyguards.sim.knowledge import Knowledge
 from bodyguards.sim.safety import SafetyMonitor
 from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
@@ -31,6 +32,7 @@ class Agent:
     distance: float = 0.0
     modes: List[Tuple[float, str]] = field(default_factory=list)
     sensed_at: Optional[core.Point] = None
+    failed_at: Optional[float] = None  # when the robot failed [s]; None while it works
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,7 @@ class SimConfig:
     time_limit: float = 3600.0      # [s]
     history_period: float = 5.0     # [s] between samples of the explored-area timeline
     event_gap: float = 10.0         # [s] out of contact this long before a new contact is a new event
+    stranded_after: float = 10.0    # [s] at rest with no robot left working before the mission is stranded
 
 
 class Simulation:
@@ -66,17 +69,24 @@ class Simulation:
         params: speeds and ranges.
         strategy: the method under test.
         config: simulation settings.
+        faults: injected faults (none by default).
+
+    A run ends ``reached`` (the operator at the goal), ``unreachable`` (no safe way to the goal
+    exists at all), ``stranded`` (every robot has failed and the operator, whose knowledge can no
+    longer grow, has stopped short of the goal) or ``timeout``.
     """
 
     def __init__(self, truth: core.GridMap, start: core.Point, robot_starts: Sequence[core.Point],
                  adversaries: Sequence[core.Adversary], params: MissionParams, strategy: Strategy,
-                 config: Optional[SimConfig] = None):
+                 config: Optional[SimConfig] = None, faults: Optional[FaultModel] = None):
         self.truth = truth
         self.params = params
         self.strategy = strategy
         self.config = config or SimConfig()
+        self.faults = faults or FaultModel()
         self.adversaries = list(adversaries)
-        self.safety = SafetyMonitor(truth, self.adversaries)
+        self.start = start
+        self.safety = SafetyMonitor(truth, self.adversaries, start)
         self.t = 0.0
         self.events: List[Event] = []
         self.timings: Dict[str, List[float]] = {"robot_cycle": [], "operator": []}
@@ -99,28 +109,42 @@ class Simulation:
         # (t, the operator's estimated remaining distance to the goal [m])
         self.estimates: List[Tuple[float, float]] = []
         self._next_history = 0.0
+        self._resting_since: Optional[float] = None  # the operator has not moved since [s]
 
     # ---- sensing and communication -------------------------------------------------
     def _sense(self, robot: Agent) -> None:
         view = robot.view
         if robot.sensed_at == view.position:
             return  # a 360-degree sensor at the same spot on a static world sees nothing new
+        travelled = 0.0 if robot.sensed_at is None else math.dist(robot.sensed_at, view.position)
         robot.sensed_at = view.position
-        seen = core.reveal(self.truth, view.position, self.params.sensor_range)
+        sensor_range, detection_range = self.faults.scan_ranges(self.params.sensor_range,
+                                                                self.params.detection_range)
+        seen = core.reveal(self.truth, view.position, sensor_range)
         # Detection: an adversary is seen iff its cell is in sight within detection range, the
         # same sight rule that marks cells cleared, so a cleared cell never hides one.
-        cleared = core.reveal(self.truth, view.position, min(self.params.detection_range, self.params.sensor_range))
-        view.knowledge.observe(self.truth, seen, self.t, cleared)
+        cleared = core.reveal(self.truth, view.position, min(detection_range, sensor_range))
+        shift = cell_shift(self.faults.pose_error(view.index, travelled), self.truth.resolution)
+        values, seen_on_map, cleared_on_map = registered_scan(self.truth, seen, cleared, shift)
+        view.knowledge.observe(values, seen_on_map, self.t, cleared_on_map)
         for k, a in enumerate(self.adversaries):
             if k in view.knowledge.adversaries:
                 continue
             ax, ay = self.truth.cell_of(a.position)
             if cleared[ay, ax]:
-                view.knowledge.learn_adversary(k, a, self.t)
+                view.knowledge.learn_adversary(k, self._registered(a, shift), self.t)
         if self.find_time is None:
             gx, gy = self.truth.cell_of(self.params.goal)
             if view.knowledge.grid.data[gy, gx] >= 0:
                 self.find_time = self.t
+
+    def _registered(self, adversary: core.Adversary, shift: Tuple[int, int]) -> core.Adversary:
+        """Where a robot whose map is off by ``shift`` cells places ``adversary``."""
+        if shift == (0, 0):
+            return adversary
+        x, y = adversary.position
+        res = self.truth.resolution
+        return core.Adversary((x + shift[0] * res, y + shift[1] * res), adversary.risk_range)
 
     def _exchange(self, a: Agent, b: Agent) -> None:
         key = (a.view.name, b.view.name)
@@ -129,12 +153,15 @@ class Simulation:
         self._in_contact[key] = contact
         if not contact:
             return
+        due = not (was and self.t - self._last_exchange.get(key, -math.inf) < self.config.exchange_period)
+        if due and self.faults.exchange_lost():
+            return  # nothing got through; retried at the next step while still in contact
         a.view.contacts.add(b.view.name)
         b.view.contacts.add(a.view.name)
         # Radios flicker at the edge of range: a contact is a new event only after a real gap.
         new_event = self.t - self._last_contact.get(key, -math.inf) > self.config.event_gap
         self._last_contact[key] = self.t
-        if was and self.t - self._last_exchange.get(key, -math.inf) < self.config.exchange_period:
+        if not due:
             return
         self._last_exchange[key] = self.t
         operator_involved = b is self.operator
@@ -154,8 +181,8 @@ class Simulation:
             newest = max((n for n in (a.view.operator_news, b.view.operator_news) if n is not None),
                          key=lambda n: n.time, default=None)
             a.view.operator_news = b.view.operator_news = newest
-            contact_time = max(a.view.last_operator_contact, b.view.last_operator_contact)
-            a.view.last_operator_contact = b.view.last_operator_contact = contact_time
+            # last_operator_contact stays each robot's own: news relayed by a peer says nothing
+            # of what the operator was given of this robot's map.
             for me, other in ((a, b), (b, a)):
                 me.view.peer_plans[other.view.name] = (self.t, other.view.plan)
                 me.view.peers[other.view.name] = PeerNews(self.t, other.view.position, other.view.plan,
@@ -221,31 +248,76 @@ class Simulation:
         for agent in [self.operator, *self.robots]:
             agent.view.contacts = set()
         for r in self.robots:
+            if r.failed_at is None and self.t >= self.faults.failure_time(r.view.index):
+                self._fail(r)
+        working = self.working_robots()
+        for r in working:
             self._sense(r)
-        for r in self.robots:
+        for r in working:
             self._exchange(r, self.operator)
-        for i, a in enumerate(self.robots):
-            for b in self.robots[i + 1:]:
+        for i, a in enumerate(working):
+            for b in working[i + 1:]:
                 self._exchange(a, b)
-        for r in self.robots:
+        for r in working:
             if self.t >= r.next_plan or not r.view.plan.waypoints:
                 self._plan(r, robot=True)
         if self.t >= self.operator.next_plan:
             self._plan(self.operator, robot=False)
-        for agent in [*self.robots, self.operator]:
+        before = self.operator.view.position
+        for agent in [*working, self.operator]:
             self._move(agent, dt)
+        for agent in [*self.robots, self.operator]:
             agent.trajectory.append((self.t + dt, *agent.view.position))
         self.safety.check(self.operator.view.position, self.operator.view.knowledge.grid, dt)
         if self.t >= self._next_history:
             self._record_history()
         self.t += dt
+        moved = math.dist(before, self.operator.view.position) > 1e-9
+        self._resting_since = None if moved else (self.t if self._resting_since is None else self._resting_since)
         if math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
             self.reach_time = self.t
             self.status = "reached"
+        elif self._stranded():
+            self.status = "stranded"
         elif self.t >= self.config.time_limit:
             self.status = "timeout"
         for listener in self.listeners:
             listener(self)
+
+    def working_robots(self) -> List[Agent]:
+        """The robots that have not failed."""
+        return [r for r in self.robots if r.failed_at is None]
+
+    def _fail(self, robot: Agent) -> None:
+        """Robot ``robot`` fails now: it stops where it is and falls silent for good."""
+        robot.failed_at = self.t
+        robot.view.plan = Plan((), "failed")
+        robot.modes.append((self.t, "failed"))
+        robot.next_plan = math.inf
+
+    def _stranded(self) -> bool:
+        """Every robot has failed and the operator has been at rest for ``stranded_after``.
+
+        With no robot left nobody tells the operator anything: its knowledge is frozen, and
+        with it its plan, so once it stands still short of the goal it will not get further.
+        """
+        if not self.robots or self.working_robots() or self._resting_since is None:
+            return False
+        last_failure = max(r.failed_at for r in self.robots if r.failed_at is not None)
+        return self.t - max(self._resting_since, last_failure) >= self.config.stranded_after
+
+    def operator_known_safe(self) -> bool:
+        """Whether the operator stands in known free space outside the risk regions of the adversaries it knows.
+
+        As for the safety monitor, the start cell counts as known free.
+        """
+        knowledge = self.operator.view.knowledge
+        grid = knowledge.grid
+        x, y = grid.cell_of(self.operator.view.position)
+        if not 0 <= int(grid.data[y, x]) < grid.occupied_threshold and (x, y) != grid.cell_of(self.start):
+            return False
+        adversaries = knowledge.adversary_list()
+        return not (adversaries and core.risk_regions(grid, list(adversaries))[y, x])
 
     def explored_mask(self) -> np.ndarray:
         """Cells known to any robot."""
@@ -267,7 +339,7 @@ class Simulation:
         return bool(np.isfinite(field[gy, gx]))
 
     def run(self, progress: Optional[Callable[[float], None]] = None) -> str:
-        """Runs to the end; returns the status ("reached", "unreachable" or "timeout")."""
+        """Runs to the end; returns the status ("reached", "unreachable", "stranded" or "timeout")."""
         for agent in [self.operator, *self.robots]:
             agent.trajectory.append((0.0, *agent.view.position))
         if not self.goal_safely_reachable():

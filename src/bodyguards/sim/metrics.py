@@ -28,6 +28,8 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
     clearance = report.min_clearance_m
     return {
         "status": sim.status or "interrupted",
+        # The escort is complete when the operator reaches p_G safely (eq:safety all along).
+        "success": sim.status == "reached" and report.violations == 0,
         "method": sim.strategy.name,
         "robots": len(sim.robots),
         "find_time_s": sim.find_time,
@@ -44,6 +46,11 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
         "risk_entries": report.risk_entries,
         "risk_time_s": report.risk_time_s,
         "outside_known_entries": report.unknown_entries,
+        # Faults: robots that failed (and when), exchange attempts lost, and whether the operator
+        # ended in known free space outside every known risk region (e.g. when stranded).
+        "failed_robots": [{"robot": r.view.name, "time_s": r.failed_at} for r in sim.robots if r.failed_at is not None],
+        "lost_exchanges": sim.faults.lost_exchanges,
+        "operator_known_safe": sim.operator_known_safe(),
         "planning_ms": {kind: _percentiles(v) for kind, v in sim.timings.items()},
         "sim_time_s": sim.t,
         "wall_time_s": wall_time_s,

@@ -9,7 +9,9 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.sim.engine import SimConfig, Simulation
+from bodyguards.sim.faults import FaultModel
 from bodyguards.sim.strategy_api import MissionParams, Strategy
+from bodyguards.world.faults import FaultSpec
 
 JITTER_M = 1.0  # [m] adversaries and robot starts move by up to this much with the seed
 
@@ -30,17 +32,26 @@ def _jitter(truth: core.GridMap, point: core.Point, rng: np.random.Generator, ra
 
 def build_simulation(mission, strategy: Strategy, seed: int = 0, robots: Optional[int] = None,
                      comm_range: Optional[float] = None, operator_speed: Optional[float] = None,
-                     config: Optional[SimConfig] = None) -> Simulation:
+                     config: Optional[SimConfig] = None, faults: Optional[FaultSpec] = None) -> Simulation:
     """A :class:`Simulation` of ``mission`` (a :class:`bodyguards.world.mission.Mission`).
 
     The seed jitters adversary positions within 1 m inside free space and the robots' start
-    points, so that repeated runs differ the way repeated real runs do; seed 0 included.
+    points, so that repeated runs differ the way repeated real runs do; seed 0 included. It
+    also seeds the random faults (``faults``, default the mission's own), on streams of their
+    own: the same seed gives the same adversaries with or without faults.
+
+    Raises:
+        ValueError: fewer than one robot, or a failure of a robot the team does not have.
     """
     rng = np.random.default_rng(seed)
     truth = mission.truth
     n = robots if robots is not None else mission.robots
     if n < 1:
         raise ValueError(f"robots: must be >= 1, got {n}")
+    spec = faults if faults is not None else getattr(mission, "faults", FaultSpec())
+    for failure in spec.failures:
+        if failure.robot >= n:
+            raise ValueError(f"faults: robot {failure.robot} cannot fail in a team of {n} (robots 0..{n - 1})")
     params = MissionParams(
         goal=tuple(mission.goal),
         robot_speed=mission.robot_speed,
@@ -57,4 +68,4 @@ def build_simulation(mission, strategy: Strategy, seed: int = 0, robots: Optiona
     start = tuple(mission.start)
     robot_starts: List[core.Point] = [_jitter(truth, start, rng, 0.5) for _ in range(n)]
     cfg = config or SimConfig(time_limit=mission.time_limit)
-    return Simulation(truth, start, robot_starts, adversaries, params, strategy, cfg)
+    return Simulation(truth, start, robot_starts, adversaries, params, strategy, cfg, FaultModel(spec, seed))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 
@@ -36,11 +36,21 @@ class SafetyReport:
 
 
 class SafetyMonitor:
-    """Checks the operator against the true risk regions at every step."""
+    """Checks the operator against the true risk regions at every step.
 
-    def __init__(self, truth: core.GridMap, adversaries: Sequence[core.Adversary]):
+    Args:
+        truth: the ground truth.
+        adversaries: the true adversaries.
+        start: the operator's start [m]. Its cell counts as known free: the operator stands
+            there before anyone has told it anything (e.g. while the first exchanges are lost),
+            and standing still is not stepping into unknown space.
+    """
+
+    def __init__(self, truth: core.GridMap, adversaries: Sequence[core.Adversary],
+                 start: Optional[core.Point] = None):
         self._truth = truth
         self._adversaries = list(adversaries)
+        self._start_cell = truth.cell_of(start, "operator start") if start is not None else None
         self._risk = core.risk_regions(truth, self._adversaries) if self._adversaries else np.zeros(truth.shape, bool)
         self._in_risk = False
         self._in_unknown = False
@@ -56,7 +66,7 @@ class SafetyMonitor:
         x, y = self._truth.cell_of(position, "operator position")
         in_risk = bool(self._risk[y, x])
         value = int(operator_map.data[y, x])
-        in_unknown = not (0 <= value < operator_map.occupied_threshold)
+        in_unknown = not (0 <= value < operator_map.occupied_threshold) and (x, y) != self._start_cell
         if in_risk:
             self.report.risk_time_s += dt
             if not self._in_risk:

@@ -86,6 +86,9 @@ def timeline_figure(sim: Simulation, path: Path) -> Path:
         if levels:
             ax.step(times, levels + levels[-1:], where="post", color=ROBOT_COLORS[i % len(ROBOT_COLORS)],
                     label=r.view.name)
+        if r.failed_at is not None:  # a failed robot: a cross where it stopped for good
+            ax.plot([r.failed_at], [3 * i], "x", color="black", ms=9, mew=2,
+                    label="robot failed" if not any(q.failed_at is not None for q in sim.robots[:i]) else None)
     ax.set_yticks([MODE_LEVELS[m] + 3 * i for i in range(len(sim.robots)) for m in ("idle", "return", "explore")])
     ax.set_yticklabels([m for _ in sim.robots for m in ("idle", "return", "explore")], fontsize=7)
     ax.set_title("robot modes")

@@ -15,7 +15,7 @@ from typing import Optional, Tuple
 import cv2
 import numpy as np
 
-from bodyguards.world.errors import WorldError
+from bodyguards.world.errors import GridSizeError, WorldError
 
 MAX_CELLS = 64_000_000
 _CHUNK_CELLS = 1 << 20
@@ -33,7 +33,11 @@ def read_image(path: Path, where: Path, line: Optional[int], what: str = "bitmap
     """
     if not path.is_file():
         raise WorldError(f"{what} '{path}' not found", where, line)
-    img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    try:
+        img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    except cv2.error as err:  # e.g. a header claiming more pixels than OpenCV will allocate
+        problem = str(err).strip().splitlines()[-1] if str(err).strip() else "unreadable"
+        raise WorldError(f"{what} '{path}' is not an image OpenCV can read ({problem})", where, line) from None
     if img is None or img.size == 0:
         raise WorldError(f"{what} '{path}' is not an image OpenCV can read", where, line)
     if np.issubdtype(img.dtype, np.integer):
@@ -62,9 +66,9 @@ def cell_count(extent: float, resolution: float) -> int:
 
 
 def check_size(rows: int, cols: int, where: Path, line: Optional[int]) -> None:
-    """Refuse grids too large to allocate sensibly."""
+    """Refuse grids too large to allocate sensibly (:class:`GridSizeError`)."""
     if rows * cols > MAX_CELLS:
-        raise WorldError(
+        raise GridSizeError(
             f"the grid would have {cols} x {rows} cells (more than {MAX_CELLS}); use a coarser resolution",
             where,
             line,

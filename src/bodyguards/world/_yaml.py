@@ -18,7 +18,8 @@ def load_mapping(path: Path) -> Tuple[Dict[str, Any], Dict[KeyPath, int]]:
     Returns:
         ``(doc, lines)``: the mapping (keys as strings) and the 1-based line of every
         key path, e.g. ``lines[("adversaries", 1, "risk_range")]``; mapping keys
-        appear as their YAML text, sequence items as their index.
+        appear as their YAML text, sequence items as their index; ``lines[()]`` is
+        where the top-level mapping starts.
 
     Raises:
         WorldError: when the file cannot be read, is not valid YAML (with the line),
@@ -42,7 +43,7 @@ def load_mapping(path: Path) -> Tuple[Dict[str, Any], Dict[KeyPath, int]]:
         loader.dispose()
     if not isinstance(doc, dict):
         raise WorldError("expected a mapping of keys at the top level", path, 1)
-    lines: Dict[KeyPath, int] = {}
+    lines: Dict[KeyPath, int] = {(): node.start_mark.line + 1}  # () is the document itself
     _index(node, (), lines, path)
     return {str(k): v for k, v in doc.items()}, lines
 

@@ -39,3 +39,7 @@ class WorldError(ValueError):
 
     def __reduce__(self):  # keeps the attributes across pickling (multiprocessing)
         return (type(self), (self.message, self.path, self.line))
+
+
+class GridSizeError(WorldError):
+    """A map that would need more grid cells than is sensible at the requested resolution."""

@@ -47,7 +47,7 @@ def load_map_yaml(path: PathLike, resolution: Optional[float] = None) -> core.Gr
     lines = {str(k[0]): v for k, v in key_lines.items() if len(k) == 1}
 
     def fail(key: str, message: str) -> WorldError:
-        return WorldError(f"{key}: {message}", path, lines.get(key))
+        return WorldError(f"{key}: {message}", path, lines.get(key, key_lines[()]))
 
     def number(key: str, lo: float = -math.inf, hi: float = math.inf, positive: bool = False) -> float:
         if key not in doc:
@@ -94,7 +94,7 @@ def load_map_yaml(path: PathLike, resolution: Optional[float] = None) -> core.Gr
     grid = core.GridMap(np.ascontiguousarray(np.flipud(data)), map_resolution, (float(origin[0]), float(origin[1])))
     if resolution is None:
         return grid
-    return resample_grid(grid, resolution, path)
+    return resample_grid(grid, resolution, path, lines.get("resolution"))
 
 
 def _classify(gray: np.ndarray, opaque: np.ndarray, negate: bool, occupied: float, free: float,
@@ -116,7 +116,8 @@ def _classify(gray: np.ndarray, opaque: np.ndarray, negate: bool, occupied: floa
     return out
 
 
-def resample_grid(grid: core.GridMap, resolution: float, path: Optional[PathLike] = None) -> core.GridMap:
+def resample_grid(grid: core.GridMap, resolution: float, path: Optional[PathLike] = None,
+                  line: Optional[int] = None) -> core.GridMap:
     """``grid`` at cell size ``resolution`` [m], same origin, covering at least its extent.
 
     A coarser cell is occupied when any finer cell whose centre it holds is occupied,
@@ -125,7 +126,7 @@ def resample_grid(grid: core.GridMap, resolution: float, path: Optional[PathLike
 
     Raises:
         WorldError: when ``resolution`` is not a positive number or the grid would be
-            too large (``path`` names the file in the message).
+            too large (``path`` and ``line`` locate the message: the map's resolution).
     """
     try:
         res = float(resolution)
@@ -137,7 +138,7 @@ def resample_grid(grid: core.GridMap, resolution: float, path: Optional[PathLike
         return grid
     cols = _raster.cell_count(grid.width * grid.resolution, res)
     rows = _raster.cell_count(grid.height * grid.resolution, res)
-    _raster.check_size(rows, cols, Path(path) if path is not None else Path("grid"), None)
+    _raster.check_size(rows, cols, Path(path) if path is not None else Path("grid"), line)
     ox, oy = grid.origin
     c0, c1, _ = _raster.axis_ranges(cols, ox, res, ox, grid.width * grid.resolution, grid.width)
     r0, r1, _ = _raster.axis_ranges(rows, oy, res, oy, grid.height * grid.resolution, grid.height)

@@ -19,12 +19,17 @@ Format (YAML, ``yaml.safe_load`` semantics; lengths in metres, times in seconds)
     replan_period: 2.0
     time_limit: 3600.0
     name: office                 # default: the file's stem
+    faults:                      # default none (see bodyguards.world.faults)
+      fail: [{robot: 1, time: 100}]
+      packet_loss: 0.2
+      pose_noise: 0.1
+      range_noise: 0.0
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, Tuple
 
@@ -32,7 +37,8 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.world import _yaml
-from bodyguards.world.errors import PathLike, WorldError
+from bodyguards.world.errors import GridSizeError, PathLike, WorldError
+from bodyguards.world.faults import FAULT_KEYS, FaultSpec, RobotFailure
 from bodyguards.world.map_server import load_map_yaml
 from bodyguards.world.stage import load_stage_world
 
@@ -50,6 +56,7 @@ DEFAULTS: Dict[str, Any] = {
     "replan_period": 2.0,
     "time_limit": 3600.0,
     "name": None,
+    "faults": None,
 }
 _POSITIVE = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "detection_range", "replan_period",
              "time_limit")
@@ -91,6 +98,7 @@ class Mission:
         replan_period: operator replanning period [s].
         time_limit: [s].
         start_poses: ``(x, y, yaw)`` of the world's robots (Stage worlds; else empty).
+        faults: injected faults (none by default).
     """
 
     name: str
@@ -110,6 +118,7 @@ class Mission:
     replan_period: float
     time_limit: float
     start_poses: Tuple[Tuple[float, float, float], ...]
+    faults: FaultSpec = field(default_factory=FaultSpec)
 
 
 class _Checker:
@@ -122,7 +131,7 @@ class _Checker:
     def fail(self, key: _yaml.KeyPath, message: str) -> WorldError:
         name = "".join(f"[{k}]" if isinstance(k, int) else (f".{k}" if i else str(k)) for i, k in enumerate(key))
         line = None
-        for n in range(len(key), 0, -1):
+        for n in range(len(key), -1, -1):  # the key's own line, else its parents', else the document's
             line = self.lines.get(key[:n])
             if line is not None:
                 break
@@ -178,7 +187,7 @@ def load_mission(path: PathLike) -> Mission:
             raise check.fail((key,), f"unknown key (expected one of {', '.join((*REQUIRED, *DEFAULTS))})")
     for key in REQUIRED:
         if key not in doc:
-            raise WorldError(f"{key}: missing", path)
+            raise check.fail((key,), "missing")
     values = {**DEFAULTS, **doc}
 
     world = values["world"]
@@ -205,19 +214,25 @@ def load_mission(path: PathLike) -> Mission:
     start = check.point(("start",), values["start"])
     goal = check.point(("goal",), values["goal"])
     adversaries = _adversaries(check, values["adversaries"])
+    faults = _faults(check, values["faults"], robots)
 
-    if suffix in _STAGE_SUFFIXES:
-        stage_world = load_stage_world(world_path, resolution)
-        truth, start_poses = stage_world.grid, tuple(stage_world.start_poses)
-    else:
-        truth, start_poses = load_map_yaml(world_path, resolution), ()
+    try:
+        if suffix in _STAGE_SUFFIXES:
+            stage_world = load_stage_world(world_path, resolution)
+            truth, start_poses = stage_world.grid, tuple(stage_world.start_poses)
+        else:
+            truth, start_poses = load_map_yaml(world_path, resolution), ()
+    except GridSizeError as err:  # the mission asked for this resolution
+        message = f"{resolution:g} m is too fine for {world_path.name}: {err.message}"
+        raise check.fail(("resolution",), message) from None
     _check_free(check, truth, ("start",), start, known=True)
     _check_free(check, truth, ("goal",), goal, known=True)
     for k, adversary in enumerate(adversaries):
         _check_free(check, truth, ("adversaries", k, "position"), adversary.position, known=False)
     return Mission(
         name=name, path=path, world_path=world_path, truth=truth, start=start, goal=goal,
-        adversaries=adversaries, robots=robots, comm_range=comm_range, start_poses=start_poses, **speeds,
+        adversaries=adversaries, robots=robots, comm_range=comm_range, start_poses=start_poses, faults=faults,
+        **speeds,
     )
 
 
@@ -240,6 +255,41 @@ def _adversaries(check: _Checker, value: Any) -> Tuple[AdversarySpec, ...]:
         position = check.point((*key, "position"), item["position"])
         out.append(AdversarySpec(position, check.number((*key, "risk_range"), item["risk_range"])))
     return tuple(out)
+
+
+def _faults(check: _Checker, value: Any, robots: int) -> FaultSpec:
+    if value is None:
+        return FaultSpec()
+    if not isinstance(value, dict):
+        raise check.fail(("faults",), f"expected a mapping of {', '.join(FAULT_KEYS)}, got {value!r}")
+    for name in value:
+        if name not in FAULT_KEYS:
+            raise check.fail(("faults", str(name)), f"unknown key (expected {', '.join(FAULT_KEYS)})")
+    fail = value.get("fail")
+    fail = [] if fail is None else fail
+    if not isinstance(fail, list):
+        raise check.fail(("faults", "fail"), f"expected a list of {{robot: index, time: s}}, got {fail!r}")
+    failures = []
+    for k, item in enumerate(fail):
+        key = ("faults", "fail", k)
+        if not isinstance(item, dict) or set(item) != {"robot", "time"}:
+            raise check.fail(key, f"expected {{robot: index, time: s}}, got {item!r}")
+        robot = item["robot"]
+        if isinstance(robot, bool) or not isinstance(robot, int) or not 0 <= robot < robots:
+            raise check.fail((*key, "robot"), f"expected a robot index in 0..{robots - 1}, got {robot!r}")
+        when = check.number((*key, "time"), item["time"], positive=False)
+        if when < 0:
+            raise check.fail((*key, "time"), f"must be >= 0, got {item['time']!r}")
+        failures.append(RobotFailure(robot, when))
+    numbers = {}
+    for name in ("packet_loss", "pose_noise", "range_noise"):
+        raw = value.get(name)
+        number = 0.0 if raw is None else check.number(("faults", name), raw, positive=False)
+        if number < 0 or (name == "packet_loss" and number > 1):
+            bounds = "in [0, 1]" if name == "packet_loss" else ">= 0 [m]"
+            raise check.fail(("faults", name), f"must be {bounds}, got {raw!r}")
+        numbers[name] = number
+    return FaultSpec(tuple(failures), **numbers)
 
 
 def _check_free(check: _Checker, grid: core.GridMap, key: _yaml.KeyPath, point: core.Point, known: bool) -> None:
@@ -279,4 +329,9 @@ def mission_summary(mission: Mission) -> str:
     lines += [
         f"  - ({a.position[0]:g}, {a.position[1]:g}) m, risk range {a.risk_range:g} m" for a in mission.adversaries
     ]
+    faults = mission.faults
+    if faults.active:
+        failing = ", ".join(f"robot {f.robot} at {f.time:g} s" for f in faults.failures) or "none"
+        lines.append(f"faults: failing {failing}; packet loss {faults.packet_loss:g}; "
+                     f"pose noise {faults.pose_noise:g} m; range noise {faults.range_noise:g} m")
     return "\n".join(lines)

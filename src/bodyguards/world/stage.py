@@ -106,8 +106,10 @@ def load_stage_world(path: PathLike, resolution: Optional[float] = None) -> Stag
     placed = list(_placed(world_file.models, units))
     floorplans = [(m, pose) for m, pose, owner, _ in placed if owner is None and _is_floorplan(m)]
     if not floorplans:
-        raise WorldError("no floorplan model with a bitmap: nothing to rasterise", world_file.path)
-    grid = _rasterise(world_file.path, floorplans, res, units)
+        raise WorldError("no floorplan model with a bitmap: nothing to rasterise", world_file.path, 1)
+    setting = world_file.settings.get("resolution") if resolution is None else None
+    grid = _rasterise(world_file.path, floorplans, res, units,
+                      (setting.path, setting.line) if setting is not None else None)
     starts = [pose for m, pose, _, _ in placed if m.is_a("position") and "pose" in m.props]
     rangers = [r for m, _, owner, parent in placed for r in _ranger_entries(m, owner, parent, units)]
     settings = {name: prop.value for name, prop in world_file.settings.items()}
@@ -249,14 +251,17 @@ def _bitmap_path(world_path: Path, prop: Property) -> Path:
     return primary
 
 
-def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res: float, units: _Units) -> core.GridMap:
+def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res: float, units: _Units,
+               resolution_at: Optional[Tuple[Path, int]]) -> core.GridMap:
+    """The floorplans' grid; a grid too large is blamed on the resolution setting, else the largest floorplan."""
     placed = [(m, *_footprint(m, pose, units)) for m, pose in floorplans]
     x_lo = min(box[0] for _, box, _ in placed)
     y_lo = min(box[1] for _, box, _ in placed)
     x_hi = max(box[0] + box[2] for _, box, _ in placed)
     y_hi = max(box[1] + box[3] for _, box, _ in placed)
     cols, rows = _raster.cell_count(x_hi - x_lo, res), _raster.cell_count(y_hi - y_lo, res)
-    _raster.check_size(rows, cols, world_path, None)
+    largest = max(placed, key=lambda item: item[1][2] * item[1][3])[0]
+    _raster.check_size(rows, cols, *(resolution_at or (largest.path, largest.line)))
     covered = np.zeros((rows, cols), dtype=bool)
     dark = np.zeros((rows, cols), dtype=bool)
     for model, (x0, y0, wx, wy), turns in placed:
