@@ -41,6 +41,7 @@ class RobotParams:
         peer_penalty: ... cost this much more [m], so that robots spread.
         meeting_timeout: how long past the planned meeting time a robot waits [s].
         return_period: how often the return optimisation runs [s].
+        peer_plan_timeout: a peer's plan heard longer ago than this no longer counts [s].
         ring: plan ring meetings with the two ring neighbours (``subsubsec:ring``). Off by
             default for now: as tuned, waiting for appointments slows missions down.
     """
@@ -55,6 +56,7 @@ class RobotParams:
     peer_penalty: float = 20.0
     meeting_timeout: float = 30.0
     return_period: float = 4.0
+    peer_plan_timeout: float = 60.0
     ring: bool = False
 
 
@@ -217,8 +219,15 @@ class BodyGuardsRobot:
             given_up.append(current.target)  # reached, yet still a frontier: its unknown cells stay unseen
         # Robots yield only to robots of lower index: with everyone yielding to everyone,
         # two robots that meet keep swapping frontiers.
-        peers = [plan.target for name, (_, plan) in robot.peer_plans.items()
-                 if plan.target is not None and plan.mode == "explore" and _index(name) < robot.index]
+        # Plans older than peer_plan_timeout are dropped: a failed or far robot's old target
+        # must not keep others away.
+        peers = [plan.target for name, (heard, plan) in robot.peer_plans.items()
+                 if plan.target is not None and plan.mode == "explore" and _index(name) < robot.index
+                 and t - heard <= p.peer_plan_timeout]
+
+        def given_up_on(point: core.Point) -> bool:
+            return any(math.dist(point, q) <= 1.5 * nav.resolution for q in given_up)  # same or next cell
+
         best = None
         best_cost = math.inf
         current_cost = math.inf
@@ -227,11 +236,14 @@ class BodyGuardsRobot:
             if not math.isfinite(c.robot_distance):
                 continue
             rep = c.frontier.representative
-            if any(math.dist(rep, q) <= 1.5 * nav.resolution for q in given_up):  # same or next cell
+            near = _nearest_cell(targets, c.frontier, operator_position)
+            # Next to the operator the robot heads for the frontier's nearest cell, unless it
+            # has given up on that one; then for the representative, like any other frontier.
+            close = math.dist(near, operator_position) <= p.risk_range + 1.0 and not given_up_on(near)
+            if given_up_on(rep) and not close:
                 continue
             cost = c.cost if math.isfinite(c.cost) else p.weights.w1 * c.robot_distance + 1e6
-            near = _nearest_cell(targets, c.frontier, operator_position)
-            if math.dist(near, operator_position) <= p.risk_range + 1.0:
+            if close:
                 # Its potential risk zone reaches the operator and pins it down: clear the
                 # part next to the operator first.
                 cost = p.weights.w1 * c.robot_distance
