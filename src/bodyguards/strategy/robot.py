@@ -315,12 +315,12 @@ class BodyGuardsRobot:
         if waiting and useful:
             # The operator waits for news that, by the estimate, does not move it yet; it may
             # still clear its way. Bring it (event-triggered, as a fallback), even if that
-            # makes the robot late for its next meeting: the operator comes first.
+            # makes the robot late for its next meeting: the operator comes first, and the
+            # peer, who cannot be told, gives up on the meeting after its timeout.
             target = op_path[-1] if op_path else op_position
             leg = core.astar(robot.knowledge.grid, robot.position, target)
             arrival = t + leg.length / robot.params.robot_speed
-            upcoming = next_appointment(robot)
-            if leg.found and self._keeps_appointment(robot, target, arrival, upcoming[0] if upcoming else None):
+            if leg.found:
                 mem["meeting_time"] = arrival
                 return Plan(leg.waypoints, "return", target)
         return explore
