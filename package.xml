@@ -38,6 +38,7 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -12,14 +12,14 @@ if [[ -d /opt/ros/noetic ]]; then
             ros-noetic-visualization-msgs ros-noetic-nodelet ros-noetic-pluginlib
             ros-noetic-rostest ros-noetic-rosbag ros-noetic-message-generation ros-noetic-message-runtime
             ros-noetic-ompl ros-noetic-actionlib ros-noetic-move-base-msgs ros-noetic-tf2-ros
-            ros-noetic-tf2-msgs python3-catkin-lint)
+            ros-noetic-tf2-msgs ros-noetic-diagnostic-msgs python3-catkin-lint)
 else
   PACKAGES=("${COMMON[@]}" catkin ros-base-dev libroscpp-dev python3-rospy rosbash
             libnav-msgs-dev python3-nav-msgs libgeometry-msgs-dev python3-geometry-msgs
             libvisualization-msgs-dev python3-visualization-msgs libstd-msgs-dev
             libnodeletlib-dev pluginlib-dev python3-rostest python3-rosbag ros-message-generation
             ros-message-runtime libompl-dev catkin-lint python3-actionlib python3-move-base-msgs
-            python3-tf2-ros python3-tf2-msgs python3-sensor-msgs)
+            python3-tf2-ros python3-tf2-msgs python3-sensor-msgs python3-diagnostic-msgs)
 fi
 
 missing=()

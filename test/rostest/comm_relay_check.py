@@ -2,7 +2,9 @@
 """rostest: the comm relay delivers a packet only in range and in sight, moved into the receiver's frame.
 
 tiny_rooms has a wall at x = 7.8-8.0 m with a door at y = 1.6-2.6 m. The receiver's frame is
-turned a quarter turn against the sender's, so the delivered map must be rotated.
+turned a quarter turn against the sender's, so the delivered map must be rotated. Packets
+over the relay's input limits (too many cells, a stamp far ahead, a NaN position) are not
+delivered, and ``/diagnostics`` counts them by reason.
 """
 
 import math
@@ -14,6 +16,7 @@ import rospy
 import rostest
 import tf2_ros
 from bodyguards.msg import Adversary, InfoPacket, LinkState
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TransformStamped
 
 FRAMES = {"robot_0": (1.0, 0.4, 0.0), "robot_1": (2.0, -0.4, math.pi / 2)}  # x, y, yaw in world
@@ -52,7 +55,8 @@ class RelayTest(unittest.TestCase):
         cls.dynamic = tf2_ros.TransformBroadcaster()
         cls.positions = {"robot_0": (6.0, 2.0), "robot_1": (10.0, 2.0)}
         cls.lock = threading.Lock()
-        cls.inbox, cls.deliveries = [], []
+        cls.inbox, cls.deliveries, cls.diagnostics = [], [], []
+        rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: cls._add(cls.diagnostics, m))
         rospy.Subscriber("/robot_1/packets_in", InfoPacket, lambda m: cls._add(cls.inbox, m))
         rospy.Subscriber("/comm/deliveries", LinkState, lambda m: cls._add(cls.deliveries, m))
         cls.outbox = rospy.Publisher("/robot_0/packets_out", InfoPacket, queue_size=4)
@@ -99,9 +103,9 @@ class RelayTest(unittest.TestCase):
         msg.plan.path.poses = [pose]
         return msg
 
-    def send_and_wait(self, seq, sender="robot_0", wait=3.0):
+    def send_and_wait(self, seq, sender="robot_0", wait=3.0, msg=None):
         """Publishes a packet; returns (delivered message or None, the relay's record or None)."""
-        self.outbox.publish(self.packet(seq, sender))
+        self.outbox.publish(msg if msg is not None else self.packet(seq, sender))
         deadline = time.monotonic() + wait
         while time.monotonic() < deadline:
             with self.lock:
@@ -153,6 +157,34 @@ class RelayTest(unittest.TestCase):
         self.assertIsNone(got)
         got, _ = self.send_and_wait(5)
         self.assertIsNotNone(got, "the relay stopped delivering after a malformed packet")
+
+    def test_5_packets_over_the_limits_are_dropped_and_counted_by_reason(self):
+        self.place((6.0, 2.0), (10.0, 2.0))  # in contact: only the limits stop these
+        huge = self.packet(6)
+        huge.map.info.width = huge.map.info.height = 5000  # 25e6 cells claimed, 100 carried
+        ahead = self.packet(7)
+        ahead.header.stamp = rospy.Time.now() + rospy.Duration(3600.0)
+        nowhere = self.packet(8)
+        nowhere.plan.path.poses[0].pose.position.y = math.nan
+        for seq, msg in ((6, huge), (7, ahead), (8, nowhere)):
+            got, _ = self.send_and_wait(seq, msg=msg, wait=1.5)
+            self.assertIsNone(got, f"packet {seq} over the limits was delivered")
+        got, _ = self.send_and_wait(9)
+        self.assertIsNotNone(got, "the relay stopped delivering after packets over its limits")
+
+        def values():
+            with self.lock:
+                statuses = [s for d in self.diagnostics for s in d.status if s.hardware_id == "comm_relay"]
+            return {kv.key: kv.value for kv in statuses[-1].values} if statuses else {}
+
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline and not all(
+                int(values().get(f"rejected {r}", "0")) >= 1 for r in ("too_large", "future", "nan")):
+            time.sleep(0.1)
+        counts = values()
+        for reason in ("too_large", "future", "nan"):
+            self.assertEqual(counts.get(f"rejected {reason}"), "1", f"{reason}: {counts}")
+        self.assertEqual(counts.get("rejected from robot_0"), "nan 1, too_large 1, future 1")  # by sender
 
 
 if __name__ == "__main__":

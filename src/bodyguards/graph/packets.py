@@ -27,7 +27,14 @@ _FREE_KEYS = 1 << 20  # keys of adversaries with names not of the form adv_<k>
 
 
 class PacketError(ValueError):
-    """A malformed packet; the message says what is wrong with it."""
+    """A malformed packet; the message says what is wrong with it.
+
+    ``reason`` is its category for the diagnostics (``bodyguards.graph.limits.REASONS``).
+    """
+
+    def __init__(self, message: str, reason: str = "other"):
+        super().__init__(message)
+        self.reason = reason
 
 
 def is_agent(name: str) -> bool:
@@ -84,7 +91,7 @@ class Packet:
         if self.receiver and not is_agent(self.receiver):
             raise PacketError(f"receiver: expected '', 'operator' or 'robot_<i>', got {self.receiver!r}")
         if not math.isfinite(self.stamp):
-            raise PacketError(f"stamp: not finite ({self.stamp})")
+            raise PacketError(f"stamp: not finite ({self.stamp})", reason="nan")
         _check_point("position", self.position)
         if (self.grid is None) != (self.cleared is None):
             raise PacketError("map: the grid and its cleared mask come together")
@@ -92,7 +99,9 @@ class Packet:
             raise PacketError(f"map: cleared mask {self.cleared.shape} differs from the grid {self.grid.shape}")
         for name, adversary in self.adversaries.items():
             _check_point(f"adversaries[{name}].position", adversary.position)
-            if not (math.isfinite(adversary.risk_range) and adversary.risk_range > 0):
+            if not math.isfinite(adversary.risk_range):
+                raise PacketError(f"adversaries[{name}].risk_range: not finite ({adversary.risk_range})", reason="nan")
+            if adversary.risk_range <= 0:
                 raise PacketError(f"adversaries[{name}].risk_range: must be > 0 [m], got {adversary.risk_range}")
         _check_plan("plan", self.plan)
         for peer, (point, when) in self.appointments.items():
@@ -100,18 +109,20 @@ class Packet:
                 raise PacketError(f"appointments: expected a peer 'robot_<i>', got {peer!r}")
             _check_point(f"appointments[{peer}].point", point)
             if not math.isfinite(when):
-                raise PacketError(f"appointments[{peer}].stamp: not finite ({when})")
+                raise PacketError(f"appointments[{peer}].stamp: not finite ({when})", reason="nan")
         news = self.operator_news
         if news is not None:
             if not math.isfinite(news.time):
-                raise PacketError(f"operator_stamp: not finite ({news.time})")
+                raise PacketError(f"operator_stamp: not finite ({news.time})", reason="nan")
             _check_point("operator_plan.position", news.position)
             _check_plan("operator_plan", news.plan)
 
 
 def _check_point(name: str, point: core.Point) -> None:
-    if len(point) != 2 or not all(math.isfinite(v) for v in point):
-        raise PacketError(f"{name}: expected a finite (x, y) [m], got {point!r}")
+    if len(point) != 2:
+        raise PacketError(f"{name}: expected a finite (x, y) [m], got {point!r}", reason="size")
+    if not all(math.isfinite(v) for v in point):
+        raise PacketError(f"{name}: expected a finite (x, y) [m], got {point!r}", reason="nan")
 
 
 def _check_plan(name: str, plan: Plan) -> None:

@@ -27,10 +27,12 @@ from visualization_msgs.msg import MarkerArray
 from bodyguards import core
 from bodyguards.graph.briefing import resolve_mission
 from bodyguards.graph.frames import GridGeometry
+from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.links import ContactTracker, Link, MeasuredLinks, SimulatedLinks
 from bodyguards.graph.packets import Packet, PacketError, is_agent, transform_packet
 from bodyguards.msg import CommEvent, InfoPacket, LinkState
 from bodyguards.ros import convert, markers, params
+from bodyguards.ros.diagnostics import DiagnosticsReporter
 from bodyguards.ros.robot_node import caller
 
 
@@ -55,6 +57,8 @@ class RelayParams:
     link_period: float
     event_gap: float
     log_path: str
+    limits: PacketLimits
+    diagnostics_period: float
 
 
 def read_params() -> RelayParams:
@@ -86,6 +90,8 @@ def read_params() -> RelayParams:
         link_period=params.get("link_period", 0.5, float, minimum=0.01),
         event_gap=params.get("event_gap", 10.0, float, minimum=0.0),
         log_path=params.get("log_path", "", str),
+        limits=params.packet_limits(),
+        diagnostics_period=params.diagnostics_period(),
     )
 
 
@@ -99,6 +105,7 @@ class CommRelay:
         self.geometry: Dict[str, GridGeometry] = {}
         self.frames: Dict[str, str] = {}
         self.counts = {"delivered": 0, "dropped": 0, "malformed": 0}
+        self.rejects = RejectCounter()
         self.simulated: Optional[SimulatedLinks] = None
         self.measured: Optional[MeasuredLinks] = None
         if p.mode == "sim":
@@ -135,6 +142,7 @@ class CommRelay:
         for name in p.agents:
             topic = p.outbox.format(name=name)
             rospy.Subscriber(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
+        self.diagnostics = DiagnosticsReporter(self.rejects, "comm_relay", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.link_period), self.tick)
         rospy.loginfo("comm_relay: %s mode, agents %s, delivering to %s%s", p.mode, ", ".join(p.agents),
                       ", ".join(p.receivers),
@@ -173,14 +181,17 @@ class CommRelay:
     def on_packet(self, msg: InfoPacket, args) -> None:
         """A packet an agent sent: delivered to each receiver in contact, dropped for the others."""
         name, topic = args
+        self.rejects.receive()
         try:
             if msg.sender != name:
                 raise PacketError(f"sender {msg.sender!r} on {name}'s outbox")
-            packet = convert.packet_of(msg)
+            packet = convert.packet_of(msg, self.p.limits, rospy.get_time())
         except PacketError as err:
             self.counts["malformed"] += 1
-            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d): %s; dropped", topic, caller(msg),
-                          msg.sender, msg.seq, err)
+            reason = reason_of(err)
+            self.rejects.reject(msg.sender, reason, f"{topic} from {caller(msg)}: {reason}: {err}")
+            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, caller(msg),
+                          msg.sender, msg.seq, reason, err)
             return
         try:
             self._route(packet, rospy.get_time())

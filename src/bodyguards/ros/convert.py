@@ -20,7 +20,9 @@ from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from nav_msgs.msg import OccupancyGrid, Path
 
 from bodyguards import core
+from bodyguards.graph import limits
 from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.limits import PacketLimits
 from bodyguards.graph.packets import Packet, PacketError
 from bodyguards.msg import Adversary, AdversaryArray, Appointment, InfoPacket, RobotPlan
 from bodyguards.sim.strategy_api import OperatorNews, Plan
@@ -189,24 +191,36 @@ def packet_msg(packet: Packet) -> InfoPacket:
     return msg
 
 
-def packet_of(msg: InfoPacket) -> Packet:
+def packet_of(msg: InfoPacket, packet_limits: Optional[PacketLimits] = None, now: Optional[float] = None) -> Packet:
     """The packet of an ``InfoPacket``.
 
+    Args:
+        msg: the message as received.
+        packet_limits: the receiver's input limits (defaults: :class:`PacketLimits`); the map's
+            header is checked against them before any cell is converted.
+        now: the receiver's clock [s]; None: stamps are not checked against it.
+
     Raises:
-        PacketError: naming what is malformed.
+        PacketError: naming what is malformed; its ``reason`` is one of ``limits.REASONS``.
     """
+    packet_limits = packet_limits if packet_limits is not None else PacketLimits()
     try:
+        if now is not None:
+            limits.check_stamp("stamp", msg.header.stamp.to_sec(), now, packet_limits)
         grid = cleared = None
-        if msg.map.info.width or msg.map.info.height or msg.map.data:
+        info = msg.map.info
+        if info.width or info.height or msg.map.data:
             if msg.map.header.frame_id and msg.map.header.frame_id != msg.header.frame_id:
                 raise PacketError(f"map: frame {msg.map.header.frame_id!r} differs from the packet's "
                                   f"{msg.header.frame_id!r}")
+            limits.check_map_header(info.width, info.height, len(msg.map.data), len(msg.cleared), packet_limits)
+            limits.check_number("map.info.resolution", float(info.resolution))
+            limits.check_number("map.info.origin.position.x", float(info.origin.position.x))
+            limits.check_number("map.info.origin.position.y", float(info.origin.position.y))
             grid = grid_of(msg.map)
             cleared_bytes = np.frombuffer(bytes(msg.cleared), dtype=np.uint8)
             if cleared_bytes.size == 0:
                 cleared_bytes = np.zeros(grid.data.size, dtype=np.uint8)  # a sender that checks nothing
-            if cleared_bytes.size != grid.data.size:
-                raise PacketError(f"cleared: {cleared_bytes.size} cells, expected {grid.data.size} like map.data")
             cleared = cleared_bytes.reshape(grid.shape) != 0
         position, plan = plan_of(msg.plan)
         if position is None:
@@ -214,6 +228,8 @@ def packet_of(msg: InfoPacket) -> Packet:
         news = None
         operator_points = path_points(msg.operator_plan)
         if operator_points:
+            if now is not None:
+                limits.check_stamp("operator_stamp", msg.operator_stamp.to_sec(), now, packet_limits)
             target = xy(msg.temporary_goal) if msg.has_temporary_goal else None
             mode = "move" if len(operator_points) > 1 else "wait"
             news = OperatorNews(msg.operator_stamp.to_sec(), operator_points[0],

@@ -25,9 +25,11 @@ from visualization_msgs.msg import MarkerArray
 from bodyguards.graph import briefing
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.packets import PacketError
 from bodyguards.msg import InfoPacket
 from bodyguards.ros import convert, markers, params
+from bodyguards.ros.diagnostics import DiagnosticsReporter
 from bodyguards.ros.robot_node import caller
 from bodyguards.sim.command import METHODS
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
@@ -44,6 +46,8 @@ class OperatorNodeParams:
     tick: float
     startup_timeout: float
     runtime: RuntimeConfig
+    limits: PacketLimits
+    diagnostics_period: float
 
 
 def read_params() -> OperatorNodeParams:
@@ -59,6 +63,8 @@ def read_params() -> OperatorNodeParams:
             packet_period=params.get("packet_period", 2.0, float, minimum=0.01),
             contact_timeout=params.get("contact_timeout", 3.0, float, minimum=0.01),
         ),
+        limits=params.packet_limits(),
+        diagnostics_period=params.diagnostics_period(),
     )
 
 
@@ -89,7 +95,9 @@ class OperatorNode:
         self.pub_packets = rospy.Publisher("packets_out", InfoPacket, queue_size=4)
         self.packet_topic = rospy.resolve_name("packets_in")
         rospy.Subscriber("pose", PoseStamped, self.on_pose, queue_size=1)
+        self.rejects = RejectCounter()
         rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
                       *local.goal)
@@ -107,14 +115,18 @@ class OperatorNode:
             self.runtime.set_pose(pose.apply(position))
 
     def on_packet(self, msg: InfoPacket) -> None:
-        """A packet the relay delivered; a malformed one is logged and dropped."""
+        """A packet the relay delivered; a malformed one is logged, counted by reason and dropped."""
+        now = rospy.get_time()
+        self.rejects.receive()
         try:
-            packet = convert.packet_of(msg)
+            packet = convert.packet_of(msg, self.p.limits, now)
             with self.lock:
-                self.runtime.receive(packet, rospy.get_time())
+                self.runtime.receive(packet, now)
         except (PacketError, ValueError) as err:
-            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d): %s; dropped", self.packet_topic,
-                          caller(msg), msg.sender, msg.seq, err)
+            reason = reason_of(err)
+            self.rejects.reject(msg.sender, reason, f"{self.packet_topic} from {caller(msg)}: {reason}: {err}")
+            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", self.packet_topic,
+                          caller(msg), msg.sender, msg.seq, reason, err)
 
     def tick(self, event=None) -> None:
         """One turn: plan when due, publish, send."""

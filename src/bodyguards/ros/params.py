@@ -12,6 +12,7 @@ from geometry_msgs.msg import TransformStamped
 
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.limits import PacketLimits
 from bodyguards.ros.convert import pose2d_of_transform, yaw_quaternion
 from bodyguards.sim.strategy_api import MissionParams
 
@@ -122,3 +123,15 @@ def publish_initial_pose(pose: list, world_frame: str, map_frame: str) -> Option
     broadcaster = tf2_ros.StaticTransformBroadcaster()
     broadcaster.sendTransform(msg)
     return broadcaster
+
+
+def packet_limits() -> PacketLimits:
+    """``~max_map_cells`` [cells] and ``~max_future_s`` [s]: what a packet inbox accepts."""
+    defaults = PacketLimits()
+    return PacketLimits(max_cells=get("max_map_cells", defaults.max_cells, int, minimum=1),
+                        max_future_s=get("max_future_s", defaults.max_future_s, float, minimum=0.0))
+
+
+def diagnostics_period() -> float:
+    """``~diagnostics_period`` [s]: between reports on ``/diagnostics``."""
+    return get("diagnostics_period", 1.0, float, minimum=0.01)

@@ -31,9 +31,11 @@ from bodyguards.graph import briefing
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.following import next_goal
 from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.packets import PacketError
 from bodyguards.msg import AdversaryArray, InfoPacket, RobotPlan
 from bodyguards.ros import convert, markers, params
+from bodyguards.ros.diagnostics import DiagnosticsReporter
 from bodyguards.sim.command import METHODS
 
 
@@ -56,6 +58,8 @@ class RobotNodeParams:
     lookahead: float
     startup_timeout: float
     runtime: RuntimeConfig
+    limits: PacketLimits
+    diagnostics_period: float
 
 
 def read_params() -> RobotNodeParams:
@@ -83,6 +87,8 @@ def read_params() -> RobotNodeParams:
             contact_timeout=params.get("contact_timeout", 3.0, float, minimum=0.01),
             event_gap=params.get("event_gap", 10.0, float, minimum=0.0),
         ),
+        limits=params.packet_limits(),
+        diagnostics_period=params.diagnostics_period(),
     )
 
 
@@ -108,6 +114,7 @@ class RobotNode:
         self.goal_id = 0
         self.server_ready = False
         self.malformed = 0
+        self.rejects = RejectCounter()
         self._map_version = -1
         self._map_sent = -math.inf
         self._markers_sent = -math.inf
@@ -127,6 +134,7 @@ class RobotNode:
         rospy.Subscriber(p.detections_topic, AdversaryArray, self.on_detections, queue_size=4)
         self.packet_topic = rospy.resolve_name("packets_in")
         rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        self.diagnostics = DiagnosticsReporter(self.rejects, p.name, p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("%s: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.name, p.method, p.map_frame,
                       *local.goal)
@@ -164,15 +172,19 @@ class RobotNode:
             self.runtime.detections(found, rospy.get_time())
 
     def on_packet(self, msg: InfoPacket) -> None:
-        """A packet the relay delivered; a malformed one is logged and dropped."""
+        """A packet the relay delivered; a malformed one is logged, counted by reason and dropped."""
+        now = rospy.get_time()
+        self.rejects.receive()
         try:
-            packet = convert.packet_of(msg)
+            packet = convert.packet_of(msg, self.p.limits, now)
             with self.lock:
-                self.runtime.receive(packet, rospy.get_time())
+                self.runtime.receive(packet, now)
         except (PacketError, ValueError) as err:
             self.malformed += 1
-            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d): %s; dropped", self.packet_topic,
-                          caller(msg), msg.sender, msg.seq, err)
+            reason = reason_of(err)
+            self.rejects.reject(msg.sender, reason, f"{self.packet_topic} from {caller(msg)}: {reason}: {err}")
+            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", self.packet_topic,
+                          caller(msg), msg.sender, msg.seq, reason, err)
 
     # ---- navigation ---------------------------------------------------------------------
     def _transition(self, goal_id: int, handle) -> None:
@@ -185,6 +197,8 @@ class RobotNode:
             goal_id, status = self.outcomes.popleft()
             if goal_id != self.goal_id:
                 continue  # an earlier goal, replaced since
+            if status == GoalStatus.SUCCEEDED and self.goal is not None:
+                self.runtime.navigation_reached(self.goal)  # however close the base got: go on from there
             self.goal = self.handle = None
             if status in (GoalStatus.ABORTED, GoalStatus.REJECTED, GoalStatus.LOST):
                 rospy.logwarn("%s: move_base gave up on its goal (status %d); planning again", self.p.name, status)

@@ -1,0 +1,47 @@
+"""Rejected-packet counts on ``/diagnostics`` (``diagnostic_msgs/DiagnosticArray``).
+
+Each node with a packet inbox reports one status named after the node, ``hardware_id`` the
+agent's name, every ``~diagnostics_period`` seconds: packets received, accepted, rejected by
+reason and by sender, and the last rejection. The level is WARN when something was rejected
+since the previous report, OK otherwise (the counting is :class:`limits.RejectCounter`).
+"""
+
+from __future__ import annotations
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from bodyguards.graph.limits import DiagnosticSummary, RejectCounter
+
+TOPIC = "/diagnostics"
+_LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
+
+
+def status_msg(summary: DiagnosticSummary, name: str, hardware_id: str) -> DiagnosticStatus:
+    """The ``DiagnosticStatus`` of a summary."""
+    status = DiagnosticStatus(level=_LEVELS[summary.level], name=name, message=summary.message,
+                              hardware_id=hardware_id)
+    status.values = [KeyValue(key=k, value=v) for k, v in summary.values]
+    return status
+
+
+def array_msg(summary: DiagnosticSummary, name: str, hardware_id: str, stamp: rospy.Time) -> DiagnosticArray:
+    """A ``DiagnosticArray`` holding the one status of a summary."""
+    msg = DiagnosticArray(status=[status_msg(summary, name, hardware_id)])
+    msg.header.stamp = stamp
+    return msg
+
+
+class DiagnosticsReporter:
+    """Publishes a counter's summary on ``/diagnostics`` every ``period`` seconds (ROS time)."""
+
+    def __init__(self, counter: RejectCounter, hardware_id: str, period: float):
+        self.counter = counter
+        self.name = f"{rospy.get_name().lstrip('/')}: packets"
+        self.hardware_id = hardware_id
+        self.pub = rospy.Publisher(TOPIC, DiagnosticArray, queue_size=4)
+        self.timer = rospy.Timer(rospy.Duration(period), self.publish)
+
+    def publish(self, event=None) -> None:
+        """One report."""
+        self.pub.publish(array_msg(self.counter.summary(), self.name, self.hardware_id, rospy.Time.now()))
