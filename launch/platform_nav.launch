@@ -12,14 +12,18 @@
   <arg name="scan" default="base_scan" doc="the laser topic, relative to the namespace"/>
   <arg name="map" default="map" doc="the map the navigator plans on, relative to the namespace"/>
   <arg name="base_config" default="$(find bodyguards)/config/scout_mini.yaml" doc="footprint and limits"/>
+  <arg name="lattice_frame" default="" doc="simulation: put the map's cells on this frame's (the ground truth's, world)"/>
+  <arg name="inflation_radius" default="-1" doc="navigator: obstacle inflation [m]; &lt; 0: base_config's, else the footprint's inscribed radius"/>
   <group ns="$(arg name)">
     <node if="$(arg mapper)" pkg="bodyguards" type="mapper_node" name="mapper" output="log">
       <param name="resolution" value="$(arg resolution)"/>
+      <param name="lattice_frame" value="$(arg lattice_frame)"/>
       <remap from="base_scan" to="$(arg scan)"/>
     </node>
     <group if="$(arg navigator)">
       <node pkg="bodyguards" type="navigator_node" name="move_base" output="log">
         <rosparam command="load" file="$(arg base_config)"/>
+        <param if="$(eval float(arg('inflation_radius')) >= 0)" name="inflation_radius" value="$(arg inflation_radius)"/>
         <remap from="map" to="$(arg map)"/>
       </node>
       <group ns="move_base">

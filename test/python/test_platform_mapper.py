@@ -161,9 +161,21 @@ def test_the_map_agrees_with_the_ground_truth_where_seen(resolution, noise, orig
     assert not any(v == core.FREE and classes == {True} for v, classes in cells)
 
 
+@pytest.mark.parametrize(("lattice", "origin"), [((0.0, 0.0), (-1.0, -1.0)), ((0.1, -0.05), (-1.1, -1.05)),
+                                                 ((7.3, 2.0), (-1.1, -1.0))])
+def test_the_cells_lie_on_the_lattice_asked_for(lattice, origin):
+    mapper = LogOddsMapper(MapperConfig(resolution=0.2, extent=(-1.0, -1.0, 1.0, 1.0), lattice_origin=lattice))
+    assert mapper.origin == pytest.approx(origin)  # the lattice through it, holding the extent
+    assert mapper.shape[1] * 0.2 >= 2.0 - 1e-9
+    mapper.integrate((0.0, 0.0, 0.0), np.full(90, 3.0), -math.pi, 2 * math.pi / 90, 0.1, 5.0)  # grows
+    off = (np.asarray(mapper.origin) - np.asarray(lattice)) / 0.2
+    assert off == pytest.approx(np.round(off))  # still on it
+
+
 @pytest.mark.parametrize(
     ("kwargs", "name"),
-    [({"resolution": 0.0}, "resolution"), ({"p_hit": 0.4}, "p_hit"), ({"p_miss": 0.6}, "p_miss"),
+    [({"lattice_origin": (math.nan, 0.0)}, "lattice_origin"), ({"resolution": 0.0}, "resolution"),
+     ({"p_hit": 0.4}, "p_hit"), ({"p_miss": 0.6}, "p_miss"),
      ({"extent": (1.0, 0.0, 0.0, 1.0)}, "extent"), ({"free_below": 0.0}, "free_below")],
 )
 def test_bad_configs_are_rejected_by_name(kwargs, name):

@@ -212,8 +212,51 @@ def test_goal_run_aborts_when_the_robot_is_stuck():
     run = GoalRun(GOAL, plan, NavigationConfig(pursuit=PursuitConfig(stuck_time=3.0)))
     step, base, _ = drive(run, truth.with_data(data), START)
     assert step.status == ABORTED
-    assert step.reason.startswith("stuck at")
+    assert step.reason.startswith("stuck at") and "after 2 recoveries" in step.reason
+    assert run.recoveries == 2
     assert base.state.y > 1.4
+
+
+def test_a_stuck_robot_backs_up_and_plans_again_before_it_gives_up():
+    truth = l_world()
+    plan, _ = grid_planner(truth)
+    run = None
+
+    def first_cuts_the_corner(start, goal):  # a first path straight through the corner's wall
+        return ([start, goal], "") if run.recoveries == 0 else plan(start, goal)
+
+    run = GoalRun(GOAL, first_cuts_the_corner, NavigationConfig(pursuit=PursuitConfig(stuck_time=2.0)))
+    cfg = run.config
+    speeds = []
+    base = DiffDrive(truth, BODY, DriveLimits(cfg.pursuit.max_speed, cfg.pursuit.max_turn_rate), START)
+    for k in range(600):
+        step = run.update(k * DT, base.state.pose)
+        if step.status != ACTIVE:
+            break
+        speeds.append(step.v)
+        base.step(step.v, step.w, DT)
+    assert step.status == SUCCEEDED
+    assert run.recoveries == 1
+    backing = [v for v in speeds if v < 0]
+    assert backing and all(v == pytest.approx(-cfg.recovery_speed) for v in backing)
+    assert len(backing) * DT == pytest.approx(cfg.recovery_distance / cfg.recovery_speed, abs=2 * DT)
+
+
+def test_without_recoveries_a_stuck_robot_aborts_at_once():
+    truth = l_world()
+    data = truth.data.copy()
+    data[CLOSE_RIGHT_ARM] = core.OCCUPIED
+    plan, _ = grid_planner(truth)
+    config = NavigationConfig(pursuit=PursuitConfig(stuck_time=3.0), max_recoveries=0)
+    step, _, _ = drive(GoalRun(GOAL, plan, config), truth.with_data(data), START)
+    assert step.status == ABORTED and "recoveries" not in step.reason
+
+
+@pytest.mark.parametrize("bad", [{"recovery_distance": -0.1}, {"recovery_speed": 0.0}, {"max_recoveries": -1},
+                                 {"max_recoveries": 1.5}])
+def test_recovery_settings_are_checked(bad):
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        NavigationConfig(**bad)
 
 
 def test_goal_run_keeps_going_through_a_short_planning_outage():

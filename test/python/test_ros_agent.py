@@ -108,6 +108,31 @@ def test_knowledge_grows_to_hold_a_larger_map():
     assert runtime.view.knowledge.cleared[y, x]  # old knowledge kept in place
 
 
+def test_a_map_that_has_not_reached_the_goal_yet_still_holds_it():
+    runtime = AgentRuntime("robot_0", PARAMS, BodyGuardsStrategy(), frame="robot_0/map")
+    runtime.set_pose((0.5, 0.5))
+    slam = core.GridMap(np.zeros((3, 4), np.int8), 1.0, (0.0, 0.0))  # a SLAM map just around the start
+    runtime.own_map(slam, 1.0)
+    grid = runtime.view.knowledge.grid
+    assert grid.contains(PARAMS.goal)
+    assert grid.origin == pytest.approx((0.0, 0.0)) and grid.resolution == 1.0  # on the map's own cells
+    x, y = grid.cell_of(PARAMS.goal)
+    assert grid.data[y, x] == core.UNKNOWN
+    plan = runtime.plan(2.0)  # the strategy measures from the goal: it needs it on the map
+    assert plan is not None and plan.waypoints
+
+
+def test_a_waypoint_the_base_reports_reached_is_done_however_close_it_got():
+    runtime = robot()
+    plan = runtime.plan(2.0)
+    goal = next_goal(runtime.position, plan.waypoints, None, 0.15, 1.0)
+    k = plan.waypoints.index(goal)
+    runtime.navigation_reached(goal)  # e.g. 0.3 m short of a waypoint next to a wall
+    assert runtime.view.plan.waypoints == plan.waypoints[k + 1:]
+    runtime.navigation_reached((-5.0, -5.0))  # not a waypoint (the plan changed since): nothing
+    assert runtime.view.plan.waypoints == plan.waypoints[k + 1:]
+
+
 def test_runtime_config_checks_its_values():
     with pytest.raises(ValueError, match="packet_period"):
         RuntimeConfig(packet_period=0.0)

@@ -1,5 +1,10 @@
 #!/usr/bin/env python3
-"""rostest: a sim.launch mission on a tiny world reaches the goal, safely, through the relay."""
+"""rostest: a sim.launch mission on a tiny world reaches the goal, safely, through the relay.
+
+Parameters: ``~out`` (sim.launch's), ``~robots`` (2), ``~timeout`` (wall seconds to wait for
+the end, 55), ``~platform`` (``kinematic`` or ``stage``: who must own the clock, the robots'
+maps, their move_base and each link of their tf chains).
+"""
 
 import json
 import threading
@@ -7,18 +12,22 @@ import time
 import unittest
 from pathlib import Path
 
+import rosgraph
 import rospy
 import rostest
 from bodyguards.msg import CommEvent, RobotPlan
 from std_msgs.msg import Bool, String
+from tf2_msgs.msg import TFMessage
 
 
 class SimMissionTest(unittest.TestCase):
     def test_the_operator_reaches_the_goal_safely(self):
         rospy.init_node("sim_mission_check")
         out = Path(rospy.get_param("~out"))
+        robots = [f"robot_{i}" for i in range(rospy.get_param("~robots", 2))]
+        platform = rospy.get_param("~platform", "kinematic")
         lock = threading.Lock()
-        seen = {"done": False, "status": None, "events": [], "modes": set()}
+        seen = {"done": False, "status": None, "events": [], "modes": set(), "tf": {}}
 
         def keep(key):
             def callback(msg):
@@ -34,12 +43,20 @@ class SimMissionTest(unittest.TestCase):
             with lock:
                 seen["modes"].add(msg.mode)
 
+        def tf(msg):
+            who = msg._connection_header["callerid"]
+            with lock:
+                for t in msg.transforms:
+                    seen["tf"].setdefault((t.header.frame_id, t.child_frame_id), set()).add(who)
+
         rospy.Subscriber("/mission/done", Bool, keep("done"))
         rospy.Subscriber("/mission/status", String, keep("status"))
         rospy.Subscriber("/comm/events", CommEvent, event)
-        for robot in ("robot_0", "robot_1"):
+        rospy.Subscriber("/tf", TFMessage, tf)
+        rospy.Subscriber("/tf_static", TFMessage, tf)
+        for robot in robots:
             rospy.Subscriber(f"/{robot}/plan", RobotPlan, plan)
-        deadline = time.monotonic() + 55
+        deadline = time.monotonic() + rospy.get_param("~timeout", 55.0)
         while time.monotonic() < deadline and not rospy.is_shutdown():
             with lock:
                 if seen["done"]:
@@ -49,11 +66,12 @@ class SimMissionTest(unittest.TestCase):
         self.assertEqual(seen["status"], "reached")
         summary = json.loads((out / "summary.json").read_text())
         self.assertEqual(summary["status"], "reached")
-        self.assertEqual(summary["robots"], 2)
+        self.assertEqual(summary["robots"], len(robots))
         self.assertEqual(summary["safety_violations"], 0)
         self.assertLessEqual(summary["find_time_s"], summary["reach_time_s"])
         self.assertAlmostEqual(summary["reach_time_s"], summary["sim_time_s"], places=6)
         self.assertGreater(summary["operator_received_area_m2"], 0.0)
+        self.assertGreater(summary["explored_area_m2"], 0.0)
         self.assertGreaterEqual(summary["return_events"], 1)
         self.assertIn("return", seen["events"], "the relay reported no return event on /comm/events")
         self.assertIn("explore", seen["modes"])
@@ -62,6 +80,36 @@ class SimMissionTest(unittest.TestCase):
         self.assertTrue(delivered, "the relay delivered nothing")
         self.assertTrue(all(r["distance_m"] <= 5.0 and r["line_of_sight"] for r in delivered))
         self.assertTrue(any(not r["delivered"] for r in records), "the relay never dropped a packet")
+        with lock:
+            links = dict(seen["tf"])
+        state = rosgraph.Master(rospy.get_name()).getSystemState()[0]  # the graph is still up (exit:=false)
+        publishers = {topic: set(nodes) for topic, nodes in state}
+        self.check_owners(platform, robots, publishers, links)
+
+    def check_owners(self, platform, robots, publishers, links):
+        """One clock, one map and one move_base per robot, each tf link from exactly one node."""
+        stage = platform == "stage"
+        self.assertEqual(publishers.get("/clock"), {"/stage_sim" if stage else "/sim_node"})
+        for robot in robots:
+            self.assertEqual(publishers.get(f"/{robot}/map"), {f"/{robot}/mapper" if stage else "/sim_node"})
+            self.assertEqual(publishers.get(f"/{robot}/move_base/result"),
+                             {f"/{robot}/move_base" if stage else "/sim_node"})
+            self.assertEqual(publishers.get(f"/{robot}/detected_adversaries"), {"/sim_node"})
+        owners = {
+            ("world", "operator/map"): "/sim_node",
+            ("operator/map", "operator/base_link"): "/sim_node",
+        }
+        for robot in robots:
+            owners[("world", f"{robot}/map")] = "/stage_sim" if stage else "/sim_node"
+            owners[(f"{robot}/map", f"{robot}/odom")] = f"/{robot}/mapper" if stage else "/sim_node"
+            owners[(f"{robot}/odom", f"{robot}/base_link")] = "/stage_sim" if stage else "/sim_node"
+        for link, owner in owners.items():
+            self.assertEqual(links.get(link), {owner}, f"tf {link[0]} -> {link[1]}")
+        children = {}
+        for parent, child in links:
+            children.setdefault(child, set()).add(parent)
+        twice = {child: parents for child, parents in children.items() if len(parents) > 1}
+        self.assertFalse(twice, f"frames with more than one parent: {twice}")
 
 
 if __name__ == "__main__":

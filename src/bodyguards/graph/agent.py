@@ -104,7 +104,12 @@ class AgentRuntime:
 
     # ---- geometry ---------------------------------------------------------------------
     def _ensure(self, geometry: GridGeometry, occupied_threshold: int = 50) -> None:
-        """Makes the knowledge cover ``geometry`` (created on first use, grown on need)."""
+        """Makes the knowledge cover ``geometry`` and the goal (created on first use, grown on need).
+
+        The strategies measure distances from the goal across unknown space, so the goal must be
+        on the map even before any map reaches it (a SLAM map grows from the robot's start).
+        """
+        geometry = union_geometry(geometry, self._goal_box(geometry.resolution))
         if self.view is None:
             position = self.position if self.position is not None else tuple(geometry.corners().mean(axis=0))
             self.view = AgentView(self.name, self.index, position, _unknown(geometry, occupied_threshold),
@@ -119,6 +124,11 @@ class AgentRuntime:
             if isinstance(value, core.GridMap):  # strategies' cached views follow the map
                 data = warp(value.data, GridGeometry.of(value), Pose2D(), grown, core.UNKNOWN)
                 self.view.memory[key] = core.GridMap(data, grown.resolution, grown.origin, value.occupied_threshold)
+
+    def _goal_box(self, resolution: float) -> GridGeometry:
+        """A cell's square centred on the goal: a map holding it holds the goal's cell."""
+        gx, gy = self.params.goal
+        return GridGeometry(resolution, (gx - 0.5 * resolution, gy - 0.5 * resolution), 1, 1)
 
     # ---- inputs -------------------------------------------------------------------------
     def set_pose(self, position: core.Point) -> None:
@@ -215,6 +225,21 @@ class AgentRuntime:
         elif not self.is_operator and packet.sender != OPERATOR and t - previous > self.config.event_gap:
             self._next_plan = t  # a meeting: both plan now, from the same knowledge
         return changed
+
+    def navigation_reached(self, goal: core.Point) -> None:
+        """The navigation stack reports ``goal``, a waypoint of the plan, reached: the plan goes on after it.
+
+        A base stops within its own goal tolerance, or short of a goal next to a wall; without
+        this a waypoint it cannot get any closer to would be sent again and again.
+        """
+        view = self.view
+        if view is None:
+            return
+        waypoints = view.plan.waypoints
+        for k, point in enumerate(waypoints):
+            if math.dist(point, goal) < 1e-6:
+                view.plan = replace(view.plan, waypoints=waypoints[k + 1:])
+                return
 
     def navigation_failed(self) -> None:
         """The navigation stack gave up on the current plan: plan again at the next tick."""

@@ -9,6 +9,13 @@ happen outside, in the robot and operator nodes and the comm relay.
 
 Each agent's map frame is the world frame moved to the agent's start (as SLAM starts a map
 at the robot), on the same cell lattice as the ground truth.
+
+With ``robot_frames`` the robots are *tracked* instead (the Stage-style platform): another
+simulator moves them, and what it reports is set from outside (:meth:`SimWorld.set_robot_pose`
+with the true pose, :meth:`SimWorld.set_robot_map` with the robot's SLAM map for the coverage
+metrics). Nothing here moves a robot, routes a goal or senses a map for it then; the world
+still detects adversaries from the robots' true poses, walks the operator and runs the
+safety monitor and the mission's end.
 """
 
 from __future__ import annotations
@@ -25,6 +32,16 @@ from bodyguards.sim.engine import GOAL_TOLERANCE, Agent, Event, Simulation
 from bodyguards.sim.strategy_api import Plan
 
 GOAL_REACHED_M = 1e-3  # [m] the simulated base stops exactly on its goal
+START_TOLERANCE = 1e-3  # [m], [rad]: a tracked robot found elsewhere at the start is not where we think
+
+
+def start_mismatch(expected: Pose2D, actual: Pose2D, tolerance: float = START_TOLERANCE) -> Optional[str]:
+    """Why a tracked robot's first true pose ``actual`` is not its start ``expected`` (None: it is)."""
+    turn = abs((actual.yaw - expected.yaw + math.pi) % (2 * math.pi) - math.pi)
+    if math.hypot(actual.x - expected.x, actual.y - expected.y) <= tolerance and turn <= tolerance:
+        return None
+    return (f"at ({actual.x:.3f}, {actual.y:.3f}, {actual.yaw:.3f}), expected its start "
+            f"({expected.x:.3f}, {expected.y:.3f}, {expected.yaw:.3f})")
 
 
 @dataclass
@@ -44,13 +61,26 @@ class SimWorld:
     Args:
         sim: the simulation (``build_simulation`` of a mission, seeded); its strategy is
             never called here.
+        robot_frames: tracked robots: each robot's map frame (its start pose) in the world
+            frame, one per robot; the robots are placed there. None: the world moves them.
+
+    Raises:
+        ValueError: ``robot_frames`` not one per robot.
     """
 
-    def __init__(self, sim: Simulation):
+    def __init__(self, sim: Simulation, robot_frames: Optional[Sequence[Pose2D]] = None):
         self.sim = sim
-        self.starts = {a.view.name: a.view.position for a in [*sim.robots, sim.operator]}
+        self.tracked = robot_frames is not None
+        self.frames = {a.view.name: Pose2D(*a.view.position, 0.0) for a in [*sim.robots, sim.operator]}
+        if robot_frames is not None:
+            if len(robot_frames) != len(sim.robots):
+                raise ValueError(f"robot_frames: {len(robot_frames)} frames for {len(sim.robots)} robots")
+            for robot, frame in zip(sim.robots, robot_frames):
+                robot.view.position, robot.heading = (frame.x, frame.y), frame.yaw
+                self.frames[robot.view.name] = frame
         self.navigation: Dict[int, Navigation] = {}
         self.operator_map_seen = False
+        self._operator_map: Optional[Tuple[core.GridMap, Pose2D]] = None  # as received, and its frame
         self._started = False
 
     # ---- frames ------------------------------------------------------------------------
@@ -66,12 +96,14 @@ class SimWorld:
         raise KeyError(name)
 
     def frame(self, name: str) -> Pose2D:
-        """The agent's map frame in the world frame: the world moved to where it started."""
-        x, y = self.starts[name]
-        return Pose2D(x, y, 0.0)
+        """The agent's map frame in the world frame: the world moved to where it started.
+
+        A tracked robot's frame is the one given, turned by its start heading.
+        """
+        return self.frames[name]
 
     def local_geometry(self, name: str) -> GridGeometry:
-        """The ground truth's cells in the agent's frame."""
+        """The ground truth's cells in the agent's frame (for frames the world is not turned in)."""
         truth = self.sim.truth
         origin = self.frame(name).inverse().apply(truth.origin)
         return GridGeometry(truth.resolution, origin, truth.width, truth.height)
@@ -106,11 +138,68 @@ class SimWorld:
         knowledge = self.sim.operator.view.knowledge
         data = warp(grid.data, GridGeometry.of(grid), world_from_map, GridGeometry.of(knowledge.grid), core.UNKNOWN)
         np.copyto(knowledge.grid.data, data)
+        self._operator_map = (grid, world_from_map)
         self.operator_map_seen = True
+
+    def operator_map_here(self) -> core.GridMap:
+        """What the safety monitor checks: the operator's map on the truth's cells, where the
+        operator stands as its own map has it.
+
+        A map on another cell lattice than the truth's (a SLAM map starts wherever its robot
+        did) moves by up to half a cell when resampled onto the truth's cells; the operator's
+        position is judged on the map it planned on, not on the resampled copy.
+        """
+        grid = self.sim.operator.view.knowledge.grid
+        if self._operator_map is None:
+            return grid
+        own, world_from_map = self._operator_map
+        position = self.sim.operator.view.position
+        local = world_from_map.inverse().apply(position)
+        value = core.UNKNOWN
+        if own.contains(local):
+            ox, oy = own.cell_of(local)
+            value = int(own.data[oy, ox])
+        x, y = self.sim.truth.cell_of(position)
+        if int(grid.data[y, x]) == value:
+            return grid
+        data = grid.data.copy()
+        data[y, x] = value
+        return grid.with_data(data)
 
     def add_event(self, time: float, kind: str, agents: Tuple[str, str], position: core.Point) -> None:
         """A communication event the relay reported."""
         self.sim.events.append(Event(time, kind, agents, position))
+
+    def set_robot_pose(self, index: int, pose: Pose2D) -> None:
+        """A tracked robot's true pose [m, rad, world]; the way there counts as driven."""
+        self._require_tracked("set_robot_pose")
+        robot = self.sim.robots[index]
+        robot.distance += math.dist(robot.view.position, (pose.x, pose.y))
+        robot.view.position, robot.heading = (pose.x, pose.y), pose.yaw
+
+    def set_robot_map(self, index: int, grid: core.GridMap, world_from_map: Pose2D) -> bool:
+        """A tracked robot's own (SLAM) map, for coverage and the find time; True if it changed.
+
+        It replaces what the world holds for the robot (a SLAM map is the whole map each time).
+        """
+        self._require_tracked("set_robot_map")
+        sim = self.sim
+        knowledge = sim.robots[index].view.knowledge
+        data = warp(grid.data, GridGeometry.of(grid), world_from_map, GridGeometry.of(knowledge.grid), core.UNKNOWN)
+        if np.array_equal(data, knowledge.grid.data):
+            return False
+        np.copyto(knowledge.stamp, sim.t, where=data != knowledge.grid.data)
+        np.copyto(knowledge.grid.data, data)
+        knowledge.version += 1
+        if sim.find_time is None:
+            gx, gy = sim.truth.cell_of(sim.params.goal)
+            if knowledge.grid.data[gy, gx] >= 0:
+                sim.find_time = sim.t
+        return True
+
+    def _require_tracked(self, what: str) -> None:
+        if not self.tracked:
+            raise RuntimeError(f"{what}: the robots are not tracked (SimWorld without robot_frames moves them)")
 
     # ---- motion ------------------------------------------------------------------------
     def _route(self, index: int, nav: Navigation) -> None:
@@ -164,14 +253,60 @@ class SimWorld:
         near[max(0, y - 1):y + 2, max(0, x - 1):x + 2] = True
         robot.view.knowledge.observe(truth, near, self.sim.t)
 
-    def step(self) -> List[Tuple[int, Navigation]]:
-        """Advances the world by one step; returns the navigation goals that ended in it."""
+    def _detect(self, robot: Agent) -> None:
+        """A tracked robot's detector: the engine's rule (in sight on the truth within detection range)."""
+        view = robot.view
+        if robot.sensed_at == view.position:
+            return
+        robot.sensed_at = view.position
         sim = self.sim
-        dt = sim.config.dt
+        reach = min(sim.params.detection_range, sim.params.sensor_range)
+        cleared = core.reveal(sim.truth, view.position, reach)
+        for k, a in enumerate(sim.adversaries):
+            if k not in view.knowledge.adversaries:
+                ax, ay = sim.truth.cell_of(a.position)
+                if cleared[ay, ax]:
+                    view.knowledge.learn_adversary(k, a, sim.t)
+
+    def step(self, dt: Optional[float] = None) -> List[Tuple[int, Navigation]]:
+        """Advances the world by ``dt`` [s] (default the simulation's step).
+
+        Returns:
+            the navigation goals that ended in the step (none for tracked robots).
+        """
+        sim = self.sim
+        dt = sim.config.dt if dt is None else dt
+        if not dt >= 0:
+            raise ValueError(f"dt: must be >= 0 [s], got {dt}")
         if not self._started:
             self._started = True
             for agent in self.agents():
                 agent.trajectory.append((0.0, *agent.view.position))
+        ended = self._step_tracked(dt) if self.tracked else self._step_robots(dt)
+        operator = sim.operator
+        if not self._move(operator, dt):
+            operator.view.plan = Plan((), "wait")
+        operator.trajectory.append((sim.t + dt, *operator.view.position))
+        if self.operator_map_seen:  # until its first map, the operator has not been told anything
+            sim.safety.check(operator.view.position, self.operator_map_here(), dt)
+        if sim.t >= sim._next_history:
+            sim._record_history()
+        sim.t += dt
+        if math.dist(operator.view.position, sim.params.goal) <= GOAL_TOLERANCE:
+            sim.reach_time = sim.t
+            sim.status = "reached"
+        elif sim.t >= sim.config.time_limit:
+            sim.status = "timeout"
+        return ended
+
+    def _step_tracked(self, dt: float) -> List[Tuple[int, Navigation]]:
+        for robot in self.sim.robots:
+            self._detect(robot)
+            robot.trajectory.append((self.sim.t + dt, *robot.view.position))
+        return []
+
+    def _step_robots(self, dt: float) -> List[Tuple[int, Navigation]]:
+        sim = self.sim
         for robot in sim.robots:
             sim._sense(robot)
         ended: List[Tuple[int, Navigation]] = []
@@ -189,20 +324,6 @@ class SimWorld:
             if not self._move(robot, dt) and index in self.navigation:
                 self._route(index, self.navigation[index])  # hit a wall it had not seen: plan again
             robot.trajectory.append((sim.t + dt, *robot.view.position))
-        operator = sim.operator
-        if not self._move(operator, dt):
-            operator.view.plan = Plan((), "wait")
-        operator.trajectory.append((sim.t + dt, *operator.view.position))
-        if self.operator_map_seen:  # until its first map, the operator has not been told anything
-            sim.safety.check(operator.view.position, operator.view.knowledge.grid, dt)
-        if sim.t >= sim._next_history:
-            sim._record_history()
-        sim.t += dt
-        if math.dist(operator.view.position, sim.params.goal) <= GOAL_TOLERANCE:
-            sim.reach_time = sim.t
-            sim.status = "reached"
-        elif sim.t >= sim.config.time_limit:
-            sim.status = "timeout"
         return ended
 
     def start(self) -> Optional[str]:

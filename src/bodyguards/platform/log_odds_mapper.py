@@ -49,6 +49,8 @@ class MapperConfig:
         max_usable_range: beams are used up to this range [m], > 0; ``inf``: all of it.
         extent: initial ``(xmin, ymin, xmax, ymax)`` of the map [m], map frame.
         grow_margin: extra space added when the map grows [m], >= 0.
+        lattice_origin: a corner of the cells [m], map frame: cells lie on the lattice through
+            it (the map frame's own origin by default; another grid's cells to share them).
     """
 
     resolution: float = 0.2
@@ -62,6 +64,7 @@ class MapperConfig:
     max_usable_range: float = math.inf
     extent: Tuple[float, float, float, float] = (-10.0, -10.0, 10.0, 10.0)
     grow_margin: float = 2.0
+    lattice_origin: Tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         checks = [
@@ -81,6 +84,8 @@ class MapperConfig:
         xmin, ymin, xmax, ymax = (float(v) for v in self.extent)
         if not (all(math.isfinite(v) for v in self.extent) and xmax > xmin and ymax > ymin):
             raise ValueError(f"extent: expected (xmin, ymin, xmax, ymax) with max > min [m], got {self.extent!r}")
+        if len(self.lattice_origin) != 2 or not all(math.isfinite(float(v)) for v in self.lattice_origin):
+            raise ValueError(f"lattice_origin: expected a finite (x, y) [m], got {self.lattice_origin!r}")
 
 
 class LogOddsMapper:
@@ -90,7 +95,8 @@ class LogOddsMapper:
         self.config = config
         res = config.resolution
         xmin, ymin, xmax, ymax = config.extent
-        self.origin = (math.floor(xmin / res) * res, math.floor(ymin / res) * res)
+        lx, ly = (float(v) for v in config.lattice_origin)
+        self.origin = (lx + math.floor((xmin - lx) / res + 1e-9) * res, ly + math.floor((ymin - ly) / res + 1e-9) * res)
         width = max(1, math.ceil((xmax - self.origin[0]) / res - 1e-9))
         height = max(1, math.ceil((ymax - self.origin[1]) / res - 1e-9))
         self.log_odds = np.zeros((height, width), dtype=np.float32)

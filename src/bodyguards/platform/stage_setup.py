@@ -151,6 +151,16 @@ def load_setup(
     return StageSetup(path, truth, tuple(specs), step)
 
 
+def start_poses(path: PathLike, robots: int = 0, poses: Sequence[Sequence[float]] = ()) -> Tuple[Pose, ...]:
+    """Where the platform's robots start ``(x, y, yaw)`` [m, m, rad, world frame].
+
+    The starts of :func:`load_setup` with the same arguments: what stage_sim places its
+    robots at (and each ``robot_<i>/map`` frame), for anyone else who must agree with it
+    (sim_node with ``~platform: stage``).
+    """
+    return tuple(r.start for r in load_setup(path, robots=robots, poses=poses).robots)
+
+
 def _pose(value: Sequence[float], name: str) -> Pose:
     try:
         x, y, yaw = (float(v) for v in value)

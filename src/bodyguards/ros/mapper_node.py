@@ -7,14 +7,17 @@ the scan with :class:`bodyguards.platform.log_odds_mapper.LogOddsMapper`; publis
 ``map`` (latched) and ``map_metadata`` (latched) at most every ``map_update_interval``
 when the map changed, and serves ``dynamic_map``, as gmapping does. Odometry is taken as
 exact (no scan matching), so ``map -> odom`` is the identity, published once on
-``/tf_static``. README: "Stage-style platform".
+``/tf_static``. With ``~lattice_frame`` (simulation: ``world``) the cells lie on that frame's
+lattice, the ground truth's, so the map's walls are the truth's cells rather than straddling
+two of them. README: "Stage-style platform".
 """
 
 from __future__ import annotations
 
 import math
 import threading
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, replace
 
 import rospy
 import tf2_ros
@@ -26,6 +29,8 @@ from bodyguards.platform.log_odds_mapper import LogOddsMapper, MapperConfig
 from bodyguards.ros import convert, params
 from bodyguards.ros.platform_util import caller, lookup_pose, transform_msg
 
+LATTICE_TIMEOUT_S = 10.0  # [s wall] waiting for ~lattice_frame on tf
+
 
 @dataclass(frozen=True)
 class MapperParams:
@@ -36,6 +41,7 @@ class MapperParams:
     publish_map_to_odom: bool
     map_update_interval: float
     tf_timeout: float
+    lattice_frame: str
     config: MapperConfig
 
 
@@ -69,6 +75,7 @@ def read_params() -> MapperParams:
         publish_map_to_odom=params.get("publish_map_to_odom", True, bool),
         map_update_interval=params.get("map_update_interval", 1.0, float, minimum=0.0),
         tf_timeout=params.get("tf_timeout", 0.2, float, minimum=0.0),
+        lattice_frame=params.get("lattice_frame", "", str),
         config=config,
     )
 
@@ -78,10 +85,13 @@ class MapperNode:
 
     def __init__(self, p: MapperParams):
         self.p = p
-        self.mapper = LogOddsMapper(p.config)
         self.lock = threading.Lock()
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
+        config = p.config
+        if p.lattice_frame:
+            config = replace(config, lattice_origin=self._lattice_origin(p.lattice_frame, LATTICE_TIMEOUT_S))
+        self.mapper = LogOddsMapper(config)
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         if p.publish_map_to_odom:
             self.tf_static.sendTransform(transform_msg(p.map_frame, p.odom_frame, (0.0, 0.0, 0.0), rospy.Time.now()))
@@ -95,8 +105,31 @@ class MapperNode:
         self.sub = rospy.Subscriber("base_scan", LaserScan, self.on_scan, queue_size=1)
         period = p.map_update_interval if p.map_update_interval > 0 else 0.05
         self.timer = rospy.Timer(rospy.Duration(period), lambda _event: self.publish())
-        rospy.loginfo("mapper_node: %s in %s at %g m/cell, map every %g s", self.sub.resolved_name, p.map_frame,
-                      p.config.resolution, p.map_update_interval)
+        rospy.loginfo("mapper_node: %s in %s at %g m/cell (origin %.3f, %.3f), map every %g s",
+                      self.sub.resolved_name, p.map_frame, p.config.resolution, *self.mapper.origin,
+                      p.map_update_interval)
+
+    def _lattice_origin(self, frame: str, timeout: float) -> tuple:
+        """Where ``frame``'s origin (a corner of its cells) lies in the map frame.
+
+        Raises:
+            params.ParamError: naming ``~lattice_frame`` when tf does not relate it in time, or
+                it is turned against the map frame by other than a multiple of 90 degrees.
+        """
+        deadline = time.monotonic() + timeout
+        while True:
+            pose, why = lookup_pose(self.buffer, self.p.map_frame, frame, rospy.Time(0), 0.0)
+            if pose is not None or rospy.is_shutdown() or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        if pose is None:
+            raise params.ParamError(f"~lattice_frame: no transform from {frame!r} to {self.p.map_frame!r} after "
+                                    f"{timeout:g} s ({why})")
+        quarter = math.pi / 2
+        if abs(pose[2] - quarter * round(pose[2] / quarter)) > 1e-6:
+            raise params.ParamError(f"~lattice_frame: {frame!r} is turned {math.degrees(pose[2]):.1f} degrees "
+                                    f"against {self.p.map_frame!r}: its cells cannot line up with the map's")
+        return (pose[0], pose[1])
 
     def _bad(self, msg: LaserScan, why: str) -> None:
         self.malformed += 1

@@ -7,9 +7,10 @@ published on ``~inflated_map``; a grid planner (``grid_planner_node`` or
 ``bodyguards/GridPlannerNodelet``) subscribed to that plans on it through its ``plan_path``
 service (``~plan_service``). The path is followed with a pure-pursuit controller within the
 speed and turn-rate limits, publishing ``cmd_vel``; the robot's pose comes from tf. Goals are
-replanned as the map grows; a goal ends succeeded, preempted (cancel or a newer goal), or
-aborted with the reason as the result text: no path for ``planner_patience``, the robot
-stuck, an unknown goal frame or no pose. README: "Stage-style platform".
+replanned as the map grows; a stuck robot backs up and plans again (``max_recoveries``
+times per goal); a goal ends succeeded, preempted (cancel or a newer goal), or aborted with
+the reason as the result text: no path for ``planner_patience``, the robot stuck, an
+unknown goal frame or no pose. README: "Stage-style platform".
 """
 
 from __future__ import annotations
@@ -28,7 +29,9 @@ from nav_msgs.msg import OccupancyGrid
 from nav_msgs.msg import Path as PathMsg
 
 from bodyguards import core
+from bodyguards.platform.diff_drive import DriveLimits
 from bodyguards.platform.footprint import Footprint
+from bodyguards.platform.motion_guard import MotionGuard
 from bodyguards.platform.navigation import ABORTED, SUCCEEDED, GoalRun, NavigationConfig
 from bodyguards.platform.planning import InflatedPlanner
 from bodyguards.platform.pure_pursuit import PursuitConfig
@@ -55,6 +58,8 @@ class NavigatorParams:
     plan_service: str
     controller_frequency: float
     tf_timeout: float
+    guard_horizon: float
+    guard_padding: float
     navigation: NavigationConfig
 
 
@@ -75,7 +80,10 @@ def read_params() -> NavigatorParams:
             stuck_distance=params.get("stuck_distance", 0.1, float),
         )
         navigation = NavigationConfig(pursuit, replan_period=params.get("replan_period", 1.0, float),
-                                      planner_patience=params.get("planner_patience", 5.0, float))
+                                      planner_patience=params.get("planner_patience", 5.0, float),
+                                      recovery_distance=params.get("recovery_distance", 0.3, float),
+                                      recovery_speed=params.get("recovery_speed", 0.2, float),
+                                      max_recoveries=params.get("max_recoveries", 2, int))
     except params.ParamError:
         raise
     except ValueError as err:  # a config's own check, naming the parameter
@@ -93,6 +101,8 @@ def read_params() -> NavigatorParams:
         plan_service=params.get("plan_service", "~plan_path", str),
         controller_frequency=params.get("controller_frequency", 10.0, float, minimum=0.1),
         tf_timeout=params.get("tf_timeout", 2.0, float, minimum=0.0),
+        guard_horizon=params.get("guard_horizon", 0.5, float, minimum=0.0),
+        guard_padding=params.get("guard_padding", 0.02, float, minimum=0.0),
         navigation=navigation,
     )
 
@@ -116,6 +126,9 @@ class NavigatorNode:
         self.planner = InflatedPlanner(p.footprint, self.search, p.inflation_radius,
                                        p.goal_snap if p.goal_snap >= 0 else None, self.traversal,
                                        p.clearance if p.clearance >= 0 else None)
+        pursuit = p.navigation.pursuit
+        self.guard = MotionGuard(p.footprint, DriveLimits(pursuit.max_speed, pursuit.max_turn_rate),
+                                 p.guard_horizon, p.guard_padding) if p.guard_horizon > 0 else None
         latched = {"queue_size": 1, "latch": True}
         self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=2)
         self.pub_inflated = rospy.Publisher("~inflated_map", OccupancyGrid, **latched)
@@ -145,6 +158,8 @@ class NavigatorNode:
             return
         with self.lock:
             inflated = self.planner.set_map(raw)
+            if self.guard is not None:
+                self.guard.set_map(raw)
         out = convert.grid_msg(inflated, frame, msg.header.stamp.to_sec())
         out.header.stamp = msg.header.stamp
         self.pub_inflated.publish(out)
@@ -177,6 +192,11 @@ class NavigatorNode:
             return None, response.message or "no path"
         points = list(convert.path_points(response.path))
         return (points, "") if points else (None, "the planner returned an empty path")
+
+    def guarded(self, pose, v: float, w: float, reach: float) -> Tuple[float, float]:
+        """The command, kept off the map's obstacles (GoalRun's guard)."""
+        with self.lock:
+            return self.guard.command(pose, v, w, reach)
 
     # ---- the action ----------------------------------------------------------------------
     def _goal_in_global(self, goal: MoveBaseGoal) -> Tuple[Optional[Point], str]:
@@ -211,7 +231,7 @@ class NavigatorNode:
             self._stop()
             self.server.set_aborted(MoveBaseResult(), why)
             return
-        run = GoalRun(target, self.plan, self.p.navigation)
+        run = GoalRun(target, self.plan, self.p.navigation, self.guarded if self.guard is not None else None)
         rate = rospy.Rate(self.p.controller_frequency)
         no_pose_since: Optional[float] = None
         rospy.logdebug("navigator: goal %s in %s", _fmt(target), self.p.global_frame)

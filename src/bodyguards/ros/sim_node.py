@@ -1,12 +1,16 @@
 """sim_node: the embedded simulator behind ROS interfaces.
 
-Publishes ``/clock`` (``rate`` times real time), each robot's own map (``robot_<i>/map``: its
-sensing only, as SLAM would give), odometry and tf, the adversaries each robot's detector has
-found, and the operator's pose; serves each robot's ``move_base`` action by moving it along an
-A* path with its speed and turn-rate limits; walks the simulated operator along the
-operator node's safe path. Ground truth (the map, the adversaries) stays inside this node and
-the comm relay. When the operator reaches the goal (or time runs out) it writes
-``summary.json`` (the fields of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``.
+On the kinematic platform (``~platform: kinematic``, the default) it publishes ``/clock``
+(``rate`` times real time), each robot's own map (``robot_<i>/map``: its sensing only, as SLAM
+would give), odometry and tf, and serves each robot's ``move_base`` action by moving it along
+an A* path with its speed and turn-rate limits. On the Stage-style platform
+(``~platform: stage``) stage_sim, mapper_node and navigator_node do all that, and this node
+follows the robots' true poses and maps instead, stepping on stage_sim's clock
+(:mod:`bodyguards.ros.sim_stage`). On both it publishes the adversaries each robot's detector
+has found and the operator's pose, and walks the simulated operator along the operator node's
+safe path. Ground truth (the map, the adversaries) stays inside this node and the comm relay.
+When the operator reaches the goal (or time runs out) it writes ``summary.json`` (the fields
+of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``.
 """
 
 from __future__ import annotations
@@ -37,12 +41,14 @@ from bodyguards.graph.sim_world import Navigation, SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent
 from bodyguards.ros import convert, params
 from bodyguards.ros.robot_node import caller
+from bodyguards.ros.sim_stage import StageRobots, robot_frames
 from bodyguards.sim.command import METHODS, format_summary
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation
 
 TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": mission time t is ROS time t + 1 s, as in the bags
+PLATFORMS = ("kinematic", "stage")
 
 
 @dataclass(frozen=True)
@@ -51,6 +57,7 @@ class SimNodeParams:
 
     mission: str
     worlds_dir: str
+    platform: str
     robots: int
     seed: int
     method: str
@@ -62,6 +69,7 @@ class SimNodeParams:
     out: str
     exit_on_done: bool
     world_frame: str
+    startup_timeout: float
 
 
 def read_params() -> SimNodeParams:
@@ -69,6 +77,7 @@ def read_params() -> SimNodeParams:
     return SimNodeParams(
         mission=params.get("mission", "tiny_rooms", str),
         worlds_dir=params.get("worlds_dir", str(Path(__file__).resolve().parents[3] / "worlds"), str),
+        platform=params.get("platform", "kinematic", str, choices=PLATFORMS),
         robots=params.get("robots", 0, int, minimum=0),
         seed=params.get("seed", 0, int),
         method=params.get("method", "bodyguards", str, choices=tuple(METHODS)),
@@ -80,6 +89,7 @@ def read_params() -> SimNodeParams:
         out=params.get("out", "", str),
         exit_on_done=params.get("exit_on_done", True, bool),
         world_frame=params.get("world_frame", "world", str),
+        startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
     )
 
 
@@ -94,27 +104,32 @@ def _transform(parent: str, child: str, pose: Pose2D, stamp: rospy.Time) -> Tran
 
 
 class SimNode:
-    """The node: a :class:`SimWorld` stepped in the main thread at ``rate`` times real time."""
+    """The node: a :class:`SimWorld` stepped in the main thread, at ``rate`` times real time or on the clock."""
 
     def __init__(self, p: SimNodeParams):
         from bodyguards.world.errors import WorldError
         from bodyguards.world.mission import load_mission
 
         self.p = p
+        self.stage = p.platform == "stage"
         try:
-            mission = load_mission(briefing.resolve_mission(p.mission, Path(p.worlds_dir)))
+            path = briefing.resolve_mission(p.mission, Path(p.worlds_dir))
+            mission = load_mission(path)
             config = SimConfig(dt=p.dt, time_limit=p.time_limit or mission.time_limit)
             sim = build_simulation(mission, METHODS[p.method](), seed=p.seed, robots=p.robots or None,
                                    comm_range=p.comm_range if p.comm_range > 0 else None, config=config)
         except (WorldError, OSError, ValueError) as err:
             raise params.ParamError(f"~mission: {err}") from None
         self.mission = mission
-        self.world = SimWorld(sim)
+        self.world = SimWorld(sim, robot_frames(path, len(sim.robots)) if self.stage else None)
         self.names = [r.view.name for r in sim.robots]
+        self.clock_offset = TIME_OFFSET_S  # ROS time of mission time 0 [s] (stage: when the mission starts)
         self.frames: Dict[str, Pose2D] = {p.world_frame: Pose2D()}
         for a in self.world.agents():
             name = a.view.name
-            self.frames[f"{name}/map"] = self.frames[f"{name}/odom"] = self.world.frame(name)
+            self.frames[f"{name}/map"] = self.world.frame(name)
+            if not self.stage:
+                self.frames[f"{name}/odom"] = self.world.frame(name)
         self.requests: deque = deque()
         self.goal_seq = [0] * len(self.names)
         self.nav_seq: Dict[int, int] = {}
@@ -123,47 +138,60 @@ class SimNode:
         self._map_sent: Dict[str, float] = {}
         self._detected: Dict[str, int] = {}
         self.wall0 = time.monotonic()
-        rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
-        self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4)
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         latched = {"queue_size": 1, "latch": True}
         self.pub_status = rospy.Publisher("/mission/status", String, **latched)
         self.pub_done = rospy.Publisher("/mission/done", Bool, **latched)
-        self.pub_maps = {n: rospy.Publisher(f"/{n}/map", OccupancyGrid, **latched) for n in self.names}
-        self.pub_odom = {n: rospy.Publisher(f"/{n}/odom", Odometry, queue_size=2) for n in self.names}
         self.pub_detected = {n: rospy.Publisher(f"/{n}/detected_adversaries", AdversaryArray, **latched)
                              for n in self.names}
         self.pub_operator = rospy.Publisher("/operator/pose", PoseStamped, queue_size=2)
+        self.pub_clock = self.pub_maps = self.pub_odom = None
         self.servers: List[actionlib.SimpleActionServer] = []
-        for i, name in enumerate(self.names):
-            server = actionlib.SimpleActionServer(f"/{name}/move_base", MoveBaseAction, auto_start=False)
-            server.register_goal_callback(lambda i=i: self.on_goal(i))
-            server.register_preempt_callback(lambda i=i: self.on_preempt(i))
-            server.start()
-            self.servers.append(server)
+        self.tracker: Optional[StageRobots] = None
+        if self.stage:  # stage_sim owns the clock, mapper_node the maps, navigator_node move_base
+            self.tracker = StageRobots(self.world, self.names, self.lock)
+            self.tracker.wait_for_starts(p.startup_timeout)
+        else:
+            self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4)
+            self.pub_maps = {n: rospy.Publisher(f"/{n}/map", OccupancyGrid, **latched) for n in self.names}
+            self.pub_odom = {n: rospy.Publisher(f"/{n}/odom", Odometry, queue_size=2) for n in self.names}
+            for i, name in enumerate(self.names):
+                server = actionlib.SimpleActionServer(f"/{name}/move_base", MoveBaseAction, auto_start=False)
+                server.register_goal_callback(lambda i=i: self.on_goal(i))
+                server.register_preempt_callback(lambda i=i: self.on_preempt(i))
+                server.start()
+                self.servers.append(server)
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
+        if self.stage:
+            self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
+        # The briefing last: the robot and operator nodes start planning (and driving) on it.
+        rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
         self._publish_clock()
         self._publish_static()
-        rospy.loginfo("sim_node: mission %s, %d robots, seed %d, %s, %.3g x real time", mission.name,
-                      len(self.names), p.seed, p.method, p.rate)
+        pace = "on stage_sim's clock" if self.stage else f"{p.rate:.3g} x real time"
+        rospy.loginfo("sim_node: mission %s, %d robots, seed %d, %s, %s platform, %s", mission.name,
+                      len(self.names), p.seed, p.method, p.platform, pace)
 
     # ---- time and frames ------------------------------------------------------------------
     @property
     def ros_t(self) -> float:
         """ROS time of now [s]."""
-        return self.world.sim.t + TIME_OFFSET_S
+        return self.world.sim.t + self.clock_offset
 
     def _publish_clock(self) -> None:
-        self.pub_clock.publish(Clock(clock=rospy.Time.from_sec(self.ros_t)))
+        if self.pub_clock is not None:
+            self.pub_clock.publish(Clock(clock=rospy.Time.from_sec(self.ros_t)))
 
     def _publish_static(self) -> None:
         stamp = rospy.Time.from_sec(self.ros_t)
         out = []
         for agent in self.world.agents():
             name = agent.view.name
+            if self.stage and name != "operator":
+                continue  # stage_sim places robot_i/map, the mapper robot_i/odom in it
             out.append(_transform(self.p.world_frame, f"{name}/map", self.world.frame(name), stamp))
             if name != "operator":
                 out.append(_transform(f"{name}/map", f"{name}/odom", Pose2D(), stamp))  # perfect localisation
@@ -216,7 +244,8 @@ class SimNode:
         """A communication event the relay saw (for the summary's counts)."""
         with self.lock:
             agents = (*msg.agents, "", "")[:2]
-            self.world.add_event(msg.header.stamp.to_sec() - TIME_OFFSET_S, msg.kind, agents, convert.xy(msg.position))
+            self.world.add_event(msg.header.stamp.to_sec() - self.clock_offset, msg.kind, agents,
+                                 convert.xy(msg.position))
 
     # ---- the loop -----------------------------------------------------------------------
     def _apply_requests(self) -> None:
@@ -245,12 +274,20 @@ class SimNode:
             else:
                 server.set_aborted(MoveBaseResult(), nav.reason)
 
-    def step(self) -> None:
-        """One simulation step and everything it publishes."""
+    def step(self, dt: Optional[float] = None) -> None:
+        """One simulation step (``dt`` [s], default ``~dt``) and everything it publishes."""
         with self.lock:
             self._apply_requests()
-            ended = self.world.step()
+            report = self.world.sim.safety.report
+            before = (report.risk_entries, report.unknown_entries)
+            ended = self.world.step(dt)
             finished = [(i, self.nav_seq.pop(i, -1), nav) for i, nav in ended]
+            after = (report.risk_entries, report.unknown_entries)
+            where = self.world.sim.operator.view.position
+        if after != before:
+            kind = "a true risk region" if after[0] != before[0] else "space its own map does not know as free"
+            rospy.logwarn("sim_node: safety violation at %.1f s: the operator entered %s at (%.2f, %.2f)",
+                          self.world.sim.t, kind, *where)
         for i, seq, nav in finished:
             self._finish(i, seq, nav)
         self._publish_clock()
@@ -261,6 +298,9 @@ class SimNode:
         sim = self.world.sim
         transforms = []
         for i, robot in enumerate(sim.robots):
+            if self.stage:
+                self._publish_detected(robot.view.name, robot)
+                continue
             name = robot.view.name
             local = self.world.frame(name).inverse()
             x, y = local.apply(robot.view.position)
@@ -276,7 +316,7 @@ class SimNode:
                 feedback.base_position.header = odom.header
                 feedback.base_position.pose = odom.pose.pose
                 self.servers[i].publish_feedback(feedback)
-            self._publish_map(name, robot, local)
+            self._publish_map(name, robot)
         operator = sim.operator
         local = self.world.frame("operator").inverse()
         x, y = local.apply(operator.view.position)
@@ -288,25 +328,33 @@ class SimNode:
         pose.pose.orientation.w = 1.0
         self.pub_operator.publish(pose)
 
-    def _publish_map(self, name: str, robot, local: Pose2D) -> None:
+    def _publish_map(self, name: str, robot) -> None:
         knowledge = robot.view.knowledge
         t = self.ros_t
         if knowledge.version != self._map_versions.get(name) and t - self._map_sent.get(name, -math.inf) >= \
                 self.p.map_period:
             self._map_versions[name], self._map_sent[name] = knowledge.version, t
             self.pub_maps[name].publish(convert.grid_msg(self.world.own_map(name), f"{name}/map", t))
+        self._publish_detected(name, robot)
+
+    def _publish_detected(self, name: str, robot) -> None:
+        """What the robot's detector has found, in its map frame (when that changed)."""
+        knowledge = robot.view.knowledge
         if len(knowledge.detected) != self._detected.get(name):
             self._detected[name] = len(knowledge.detected)
             index = int(name.rsplit("_", 1)[1])
+            local = self.world.frame(name).inverse()
             found = {f"adv_{k}": core.Adversary(local.apply(a.position), a.risk_range)
                      for k, a in self.world.detected(index).items()}
-            self.pub_detected[name].publish(convert.adversary_array(found, f"{name}/map", t))
+            self.pub_detected[name].publish(convert.adversary_array(found, f"{name}/map", self.ros_t))
 
     def run(self) -> str:
         """Steps until the mission ends; returns its status."""
         self.pub_status.publish(String("running"))
         self.pub_done.publish(Bool(False))
         status = self.world.start()
+        if self.stage:
+            return self._run_on_clock(status)
         next_wall = time.monotonic()
         period = self.p.dt / self.p.rate
         while status is None and not rospy.is_shutdown():
@@ -318,6 +366,17 @@ class SimNode:
                 time.sleep(delay)
             else:
                 next_wall = time.monotonic()  # behind: do not try to catch up in a burst
+        return status or "interrupted"
+
+    def _run_on_clock(self, status: Optional[str]) -> str:
+        """Steps every ``~dt`` of the clock (stage_sim's), by the time that has really passed."""
+        while status is None and not rospy.is_shutdown():
+            try:
+                rospy.sleep(max(0.0, self.ros_t + self.p.dt - rospy.get_time()))
+            except rospy.ROSInterruptException:
+                break
+            self.step(max(0.0, rospy.get_time() - self.ros_t))
+            status = self.world.sim.status
         return status or "interrupted"
 
     def finish(self, status: str) -> dict:
@@ -335,8 +394,16 @@ class SimNode:
         return result
 
     def idle(self) -> None:
-        """After the end: keep the clock going (robots stand still) until shutdown."""
+        """After the end: keep the clock going (kinematic robots stand still) until shutdown."""
         period = self.p.dt / self.p.rate
+        while self.stage and not rospy.is_shutdown():  # stage_sim's clock goes on by itself
+            try:
+                rospy.sleep(self.p.dt)
+            except rospy.ROSInterruptException:
+                return
+            with self.lock:
+                self.world.sim.t = rospy.get_time() - self.clock_offset
+            self._publish_state()
         while not rospy.is_shutdown():
             with self.lock:
                 self.world.sim.t += self.p.dt
