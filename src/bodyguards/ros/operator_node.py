@@ -16,13 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 import rospy
-import tf2_ros
 from geometry_msgs.msg import PointStamped, PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
-from bodyguards.graph import briefing
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
@@ -73,12 +71,9 @@ class OperatorNode:
 
     def __init__(self, p: OperatorNodeParams):
         self.p = p
-        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
-        self.listener = tf2_ros.TransformListener(self.buffer)
-        self.tf_static = params.publish_initial_pose(p.initial_pose, p.world_frame, p.map_frame)
-        mission = params.wait_for_briefing(p.startup_timeout)
-        map_from_world = params.wait_lookup(self.buffer, p.map_frame, p.world_frame, p.startup_timeout)
-        local = briefing.in_frame(mission, map_from_world.apply(mission.goal))
+        self.link = params.MissionLink(p.initial_pose, p.world_frame, p.map_frame, p.startup_timeout)
+        self.buffer = self.link.buffer
+        local = self.link.mission
         strategy = METHODS[p.method]()
         self.runtime = AgentRuntime("operator", local, strategy, p.runtime, frame=p.map_frame)
         self.safety_params = getattr(strategy, "operator_params", OperatorParams())

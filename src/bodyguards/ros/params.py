@@ -125,6 +125,25 @@ def publish_initial_pose(pose: list, world_frame: str, map_frame: str) -> Option
     return broadcaster
 
 
+class MissionLink:
+    """What an agent node needs before it can plan: tf, its own frame placed, and the mission in that frame.
+
+    Attributes:
+        buffer: tf buffer (kept listening by ``listener``).
+        listener: its listener.
+        tf_static: the broadcaster of the agent's initial pose, if the node publishes it.
+        mission: the mission briefing with the goal moved into the agent's map frame.
+    """
+
+    def __init__(self, initial: list, world_frame: str, map_frame: str, timeout: float):
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.tf_static = publish_initial_pose(initial, world_frame, map_frame)
+        mission = wait_for_briefing(timeout)
+        map_from_world = wait_lookup(self.buffer, map_frame, world_frame, timeout)
+        self.mission = briefing.in_frame(mission, map_from_world.apply(mission.goal))
+
+
 def packet_limits() -> PacketLimits:
     """``~max_map_cells`` [cells] and ``~max_future_s`` [s]: what a packet inbox accepts."""
     defaults = PacketLimits()

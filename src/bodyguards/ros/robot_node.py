@@ -18,7 +18,6 @@ from typing import Optional
 import actionlib
 import numpy as np
 import rospy
-import tf2_ros
 from actionlib import CommState
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
@@ -27,7 +26,6 @@ from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
-from bodyguards.graph import briefing
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.following import next_goal
 from bodyguards.graph.frames import Pose2D
@@ -102,12 +100,9 @@ class RobotNode:
 
     def __init__(self, p: RobotNodeParams):
         self.p = p
-        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
-        self.listener = tf2_ros.TransformListener(self.buffer)
-        self.tf_static = params.publish_initial_pose(p.initial_pose, p.world_frame, p.map_frame)
-        mission = params.wait_for_briefing(p.startup_timeout)
-        map_from_world = params.wait_lookup(self.buffer, p.map_frame, p.world_frame, p.startup_timeout)
-        local = briefing.in_frame(mission, map_from_world.apply(mission.goal))
+        self.link = params.MissionLink(p.initial_pose, p.world_frame, p.map_frame, p.startup_timeout)
+        self.buffer = self.link.buffer
+        local = self.link.mission
         self.runtime = AgentRuntime(p.name, local, METHODS[p.method](), p.runtime, frame=p.map_frame)
         self.lock = threading.Lock()
         self.goal: Optional[core.Point] = None
