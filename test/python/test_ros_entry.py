@@ -6,8 +6,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 from bodyguards.ros import entry
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -25,9 +23,20 @@ def test_the_current_interpreter_counts_as_running_in_itself():
     assert entry._running_in(sys.executable)
 
 
+def _prefixes(python: str) -> tuple[str, str]:
+    """``(sys.prefix, sys.base_prefix)`` of an interpreter."""
+    out = subprocess.run([python, "-c", "import sys; print(sys.prefix); print(sys.base_prefix)"],
+                         capture_output=True, text=True, check=True)
+    prefix, base = out.stdout.split("\n")[:2]
+    return prefix, base
+
+
 def test_a_script_started_by_the_system_python_goes_on_in_the_venv(tmp_path):
-    if sys.prefix == sys.base_prefix:
-        pytest.skip("needs to run inside the venv")
+    # The project's venv (made by `make build`), whichever interpreter runs pytest.
+    venv = ROOT / ".venv" / "bin" / "python"
+    assert venv.is_file(), f"{venv}: missing; run make build"
+    prefix, base = _prefixes(str(venv))
+    assert prefix != base, f"{venv} is not a venv"
     # A stand-in node (the real ones need a master) that reports the interpreter it ends up in.
     script = tmp_path / "which"
     script.write_text(
@@ -38,7 +47,7 @@ def test_a_script_started_by_the_system_python_goes_on_in_the_venv(tmp_path):
         "node.main = lambda: print(sys.prefix, sys.argv[2:]) or 0\n"
         "sys.modules['bodyguards.ros.which'] = node\n"
         "entry.run('which')\n")
-    system = Path(sys.base_prefix) / "bin" / "python3"
-    out = subprocess.run([str(system), str(script), sys.executable, "__name:=x"], capture_output=True, text=True,
+    system = Path(base) / "bin" / "python3"
+    out = subprocess.run([str(system), str(script), str(venv), "__name:=x"], capture_output=True, text=True,
                          check=True, env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"})
-    assert out.stdout.strip() == f"{sys.prefix} ['__name:=x']"
+    assert out.stdout.strip() == f"{prefix} ['__name:=x']"
