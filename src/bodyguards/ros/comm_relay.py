@@ -32,8 +32,8 @@ from bodyguards.graph.links import ContactTracker, Link, MeasuredLinks, Simulate
 from bodyguards.graph.packets import Packet, PacketError, is_agent, transform_packet
 from bodyguards.msg import CommEvent, InfoPacket, LinkState
 from bodyguards.ros import convert, markers, params
+from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
-from bodyguards.ros.robot_node import caller
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,11 @@ from bodyguards.sim.strategy_api import OperatorNews, Plan
 
 
 # ---- small pieces ------------------------------------------------------------------------
+def caller(msg) -> str:
+    """The node that published ``msg`` (from its connection header)."""
+    return getattr(msg, "_connection_header", {}).get("callerid", "?")
+
+
 def point_msg(p: core.Point) -> Point:
     """A ``geometry_msgs/Point`` at ``p`` [m] (z = 0)."""
     return Point(float(p[0]), float(p[1]), 0.0)

@@ -8,10 +8,14 @@ since the previous report, OK otherwise (the counting is :class:`limits.RejectCo
 
 from __future__ import annotations
 
+from typing import Callable
+
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from bodyguards.graph.limits import DiagnosticSummary, RejectCounter
+from bodyguards.graph.limits import DiagnosticSummary, RejectCounter, reason_of
+from bodyguards.graph.packets import PacketError
+from bodyguards.ros import convert
 
 TOPIC = "/diagnostics"
 _LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
@@ -45,3 +49,22 @@ class DiagnosticsReporter:
     def publish(self, event=None) -> None:
         """One report."""
         self.pub.publish(array_msg(self.counter.summary(), self.name, self.hardware_id, rospy.Time.now()))
+
+
+def take_packet(msg, topic: str, limits, rejects: RejectCounter, deliver: Callable[[object, float], None]) -> None:
+    """Converts a delivered ``InfoPacket`` and hands it to ``deliver(packet, now)``.
+
+    A malformed packet is counted in ``rejects`` by sender and reason, logged naming the topic
+    and the publishing node, and dropped; the caller keeps serving.
+    """
+    now = rospy.get_time()
+    rejects.receive()
+    try:
+        packet = convert.packet_of(msg, limits, now)
+        deliver(packet, now)
+    except (PacketError, ValueError) as err:
+        reason = reason_of(err)
+        who = convert.caller(msg)
+        rejects.reject(msg.sender, reason, f"{topic} from {who}: {reason}: {err}")
+        rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, who,
+                      msg.sender, msg.seq, reason, err)

@@ -27,7 +27,8 @@ from sensor_msgs.msg import LaserScan
 
 from bodyguards.platform.log_odds_mapper import LogOddsMapper, MapperConfig
 from bodyguards.ros import convert, params
-from bodyguards.ros.platform_util import caller, lookup_pose, transform_msg
+from bodyguards.ros.convert import caller
+from bodyguards.ros.platform_util import lookup_pose, transform_msg
 
 LATTICE_TIMEOUT_S = 10.0  # [s wall] waiting for ~lattice_frame on tf
 

@@ -37,7 +37,8 @@ from bodyguards.platform.planning import InflatedPlanner
 from bodyguards.platform.pure_pursuit import PursuitConfig
 from bodyguards.platform.stage_setup import SCOUT_MINI
 from bodyguards.ros import convert, params
-from bodyguards.ros.platform_util import caller, compose, lookup_pose
+from bodyguards.ros.convert import caller
+from bodyguards.ros.platform_util import compose, lookup_pose
 from bodyguards.srv import PlanPath, PlanPathRequest
 
 Point = Tuple[float, float]

@@ -23,12 +23,11 @@ from visualization_msgs.msg import MarkerArray
 
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.frames import Pose2D
-from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
-from bodyguards.graph.packets import PacketError
+from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.msg import InfoPacket
 from bodyguards.ros import convert, markers, params
-from bodyguards.ros.diagnostics import DiagnosticsReporter
-from bodyguards.ros.robot_node import caller
+from bodyguards.ros.convert import caller
+from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.sim.command import METHODS
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
 
@@ -111,17 +110,11 @@ class OperatorNode:
 
     def on_packet(self, msg: InfoPacket) -> None:
         """A packet the relay delivered; a malformed one is logged, counted by reason and dropped."""
-        now = rospy.get_time()
-        self.rejects.receive()
-        try:
-            packet = convert.packet_of(msg, self.p.limits, now)
-            with self.lock:
-                self.runtime.receive(packet, now)
-        except (PacketError, ValueError) as err:
-            reason = reason_of(err)
-            self.rejects.reject(msg.sender, reason, f"{self.packet_topic} from {caller(msg)}: {reason}: {err}")
-            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", self.packet_topic,
-                          caller(msg), msg.sender, msg.seq, reason, err)
+        take_packet(msg, self.packet_topic, self.p.limits, self.rejects, self._deliver)
+
+    def _deliver(self, packet, now: float) -> None:
+        with self.lock:
+            self.runtime.receive(packet, now)
 
     def tick(self, event=None) -> None:
         """One turn: plan when due, publish, send."""

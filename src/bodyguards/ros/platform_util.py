@@ -14,11 +14,6 @@ from bodyguards.ros import convert
 Pose = Tuple[float, float, float]
 
 
-def caller(msg) -> str:
-    """The node that published ``msg`` (from its connection header)."""
-    return getattr(msg, "_connection_header", {}).get("callerid", "?")
-
-
 def transform_msg(parent: str, child: str, pose: Pose, stamp: rospy.Time) -> TransformStamped:
     """A planar ``TransformStamped``: ``child`` at ``pose`` ``(x, y, yaw)`` [m, m, rad] in ``parent``."""
     msg = TransformStamped()

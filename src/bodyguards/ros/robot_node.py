@@ -29,11 +29,11 @@ from bodyguards import core
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.following import next_goal
 from bodyguards.graph.frames import Pose2D
-from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
-from bodyguards.graph.packets import PacketError
+from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.msg import AdversaryArray, InfoPacket, RobotPlan
 from bodyguards.ros import convert, markers, params
-from bodyguards.ros.diagnostics import DiagnosticsReporter
+from bodyguards.ros.convert import caller
+from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.sim.command import METHODS
 
 
@@ -90,11 +90,6 @@ def read_params() -> RobotNodeParams:
     )
 
 
-def caller(msg) -> str:
-    """The node that published ``msg`` (from its connection header)."""
-    return getattr(msg, "_connection_header", {}).get("callerid", "?")
-
-
 class RobotNode:
     """The node: callbacks feed an :class:`AgentRuntime`, a timer runs the loop."""
 
@@ -108,7 +103,6 @@ class RobotNode:
         self.goal: Optional[core.Point] = None
         self.goal_id = 0
         self.server_ready = False
-        self.malformed = 0
         self.rejects = RejectCounter()
         self._map_version = -1
         self._map_sent = -math.inf
@@ -168,18 +162,11 @@ class RobotNode:
 
     def on_packet(self, msg: InfoPacket) -> None:
         """A packet the relay delivered; a malformed one is logged, counted by reason and dropped."""
-        now = rospy.get_time()
-        self.rejects.receive()
-        try:
-            packet = convert.packet_of(msg, self.p.limits, now)
-            with self.lock:
-                self.runtime.receive(packet, now)
-        except (PacketError, ValueError) as err:
-            self.malformed += 1
-            reason = reason_of(err)
-            self.rejects.reject(msg.sender, reason, f"{self.packet_topic} from {caller(msg)}: {reason}: {err}")
-            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", self.packet_topic,
-                          caller(msg), msg.sender, msg.seq, reason, err)
+        take_packet(msg, self.packet_topic, self.p.limits, self.rejects, self._deliver)
+
+    def _deliver(self, packet, now: float) -> None:
+        with self.lock:
+            self.runtime.receive(packet, now)
 
     # ---- navigation ---------------------------------------------------------------------
     def _transition(self, goal_id: int, handle) -> None:

@@ -40,7 +40,7 @@ from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.sim_world import Navigation, SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent
 from bodyguards.ros import convert, params
-from bodyguards.ros.robot_node import caller
+from bodyguards.ros.convert import caller
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
 from bodyguards.sim.command import METHODS, format_summary
 from bodyguards.sim.engine import SimConfig

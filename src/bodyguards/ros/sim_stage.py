@@ -23,7 +23,7 @@ from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.sim_world import SimWorld, start_mismatch
 from bodyguards.platform.stage_setup import start_poses
 from bodyguards.ros import convert, params
-from bodyguards.ros.platform_util import caller
+from bodyguards.ros.convert import caller
 
 
 def robot_frames(mission_path: Path, robots: int) -> List[Pose2D]:

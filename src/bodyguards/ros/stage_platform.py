@@ -33,7 +33,8 @@ from bodyguards.platform.footprint import Footprint
 from bodyguards.platform.laser import Laser
 from bodyguards.platform.stage_setup import RobotSpec, StageSetup, load_setup
 from bodyguards.ros import convert, params
-from bodyguards.ros.platform_util import caller, transform_msg
+from bodyguards.ros.convert import caller
+from bodyguards.ros.platform_util import transform_msg
 
 TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": simulated time starts here, as sim_node's
 
