@@ -89,6 +89,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--comm-range", type=float, default=None, help="[m], inf for full communication")
     run.add_argument("--operator-speed", type=float, default=None, help="[m/s]")
     run.add_argument("--time-limit", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
+    run.add_argument("--end-on-violation", action="store_true",
+                     help="end the mission 'violated' at the operator's first safety violation")
     run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")

@@ -99,3 +99,21 @@ def test_bad_generated_mission_and_unknown_method_are_one_line_errors(tmp_path, 
         safety_task(mission_world(1), "reference", 1, 1, {"comm_range": 3.0})
     with pytest.raises(ValueError, match="generated:2"):
         safety_task(mission_world(1), "reference", 1, 2)
+
+
+def test_bench_ends_a_mission_at_its_first_violation_the_same_as_the_full_run():
+    """nprz walks generated mission 123 into a risk region; without the bench's rule it runs on."""
+    from bodyguards.sim.command import METHODS
+    from bodyguards.sim.engine import SimConfig
+
+    seed = 123
+    full = build_simulation(generated_mission(seed), METHODS["nprz"](), seed=seed, config=SimConfig(time_limit=400))
+    first = []
+    full.listeners.append(lambda sim: first or not sim.safety.report.violations or first.append(sim.t))
+    assert full.run() != "violated" and full.safety.report.violations >= 1
+
+    row = safety_task(mission_world(seed), "nprz", team_size(seed), seed)
+    assert row["status"] == "violated" and row["success"] == 0
+    assert row["safety_violations"] == 1 and row["reach_time_s"] is None
+    assert row["sim_time_s"] == pytest.approx(first[0]) and row["sim_time_s"] < full.t
+    assert "--end-on-violation" in replay_command(row).split()

@@ -4,7 +4,10 @@ Mission ``seed`` is :func:`bodyguards.world.generate_mission.generated_mission` 
 (an office or a cave of random size, random start and goal, 4-12 adversaries, 1-3 robots),
 run with jitter seed ``seed``. Every method runs missions ``--first-seed`` ..
 ``--first-seed + --missions - 1`` on the Table I harness's executor (a local process pool or a
-Dask cluster); ``DIR/runs.csv`` holds one row per run and a repeated command resumes. The
+Dask cluster); ``DIR/runs.csv`` holds one row per run and a repeated command resumes. A
+mission ends ``violated`` at the operator's first safety violation (``SimConfig.end_on_violation``):
+the bench counts missions with any violation, and a caught operator running on to the time limit
+would change no figure but cost most of the bench's time. The
 command prints, per method, the missions run, those that reached the goal, those with any
 safety violation, the count of each final status, and every mission that did not succeed with
 its status and the ``bodyguards run`` command that replays it.
@@ -64,6 +67,7 @@ def safety_task(world: str, method: str, robots: int, seed: int,
             unknown method.
     """
     from bodyguards.sim.command import METHODS
+    from bodyguards.sim.engine import SimConfig
     from bodyguards.sim.metrics import summary
     from bodyguards.sim.runner import build_simulation
     from bodyguards.world.generate_mission import describe
@@ -78,7 +82,8 @@ def safety_task(world: str, method: str, robots: int, seed: int,
     mission = _mission(int(seed))
     if overrides:
         mission = dataclasses.replace(mission, time_limit=float(overrides["time_limit"]))
-    sim = build_simulation(mission, METHODS[method](), seed=int(seed), robots=int(robots))
+    config = SimConfig(time_limit=mission.time_limit, end_on_violation=True)
+    sim = build_simulation(mission, METHODS[method](), seed=int(seed), robots=int(robots), config=config)
     t0 = time.perf_counter()
     sim.run()
     result = summary(sim, time.perf_counter() - t0)
@@ -113,7 +118,7 @@ def safety_specs(missions: int, methods: Sequence[str], first_seed: int = 0,
 def replay_command(row: Mapping[str, Any], robots_given: bool = False) -> str:
     """The ``bodyguards run`` command that runs ``row``'s mission again."""
     seed = int(row["seed"])
-    text = f"bodyguards run {mission_world(seed)} --seed {seed} --method {row['method']}"
+    text = f"bodyguards run {mission_world(seed)} --seed {seed} --method {row['method']} --end-on-violation"
     overrides = row.get("overrides")
     overrides = json.loads(overrides) if isinstance(overrides, str) and overrides else (overrides or {})
     if "time_limit" in overrides:

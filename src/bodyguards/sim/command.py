@@ -11,6 +11,7 @@ from contextlib import ExitStack
 from pathlib import Path
 from typing import Callable, Dict
 
+from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
@@ -29,7 +30,7 @@ METHODS: Dict[str, Callable[[], object]] = {
 
 GENERATED = "generated:"  # `bodyguards run generated:SEED`: the safety bench's world of that seed
 # Mission outcomes; anything else (an interrupted run) makes `bodyguards run` exit with status 1.
-OUTCOMES = ("reached", "unreachable", "stranded", "timeout")
+OUTCOMES = ("reached", "unreachable", "stranded", "timeout", "violated")
 
 
 def _load(path: str):
@@ -111,10 +112,11 @@ def run_main(args) -> int:
             print(f"error: --time-limit: must be > 0, got {args.time_limit:g}", file=sys.stderr)
             return 1
         mission = dataclasses.replace(mission, time_limit=float(args.time_limit))
+    config = SimConfig(time_limit=mission.time_limit, end_on_violation=bool(getattr(args, "end_on_violation", False)))
     try:
         sim = build_simulation(mission, strategy, seed=args.seed, robots=args.robots,
                                comm_range=args.comm_range, operator_speed=args.operator_speed,
-                               faults=mission_faults(mission, args))
+                               config=config, faults=mission_faults(mission, args))
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 1

@@ -56,6 +56,7 @@ class SimConfig:
     history_period: float = 5.0     # [s] between samples of the explored-area timeline
     event_gap: float = 10.0         # [s] out of contact this long before a new contact is a new event
     stranded_after: float = 10.0    # [s] at rest with no robot left working before the mission is stranded
+    end_on_violation: bool = False  # end the mission ``violated`` at the operator's first safety violation
 
 
 class Simulation:
@@ -73,7 +74,9 @@ class Simulation:
 
     A run ends ``reached`` (the operator at the goal), ``unreachable`` (no safe way to the goal
     exists at all), ``stranded`` (every robot has failed and the operator, whose knowledge can no
-    longer grow, has stopped short of the goal) or ``timeout``.
+    longer grow, has stopped short of the goal), ``timeout``, or, with ``config.end_on_violation``,
+    ``violated`` (the operator entered a risk region or left its known free space: a mission that
+    counts only whether that ever happens need not run on, caught, until its time limit).
     """
 
     def __init__(self, truth: core.GridMap, start: core.Point, robot_starts: Sequence[core.Point],
@@ -274,7 +277,9 @@ class Simulation:
         self.t += dt
         moved = math.dist(before, self.operator.view.position) > 1e-9
         self._resting_since = None if moved else (self.t if self._resting_since is None else self._resting_since)
-        if math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
+        if self.config.end_on_violation and self.safety.report.violations:
+            self.status = "violated"
+        elif math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
             self.reach_time = self.t
             self.status = "reached"
         elif self._stranded():
@@ -339,7 +344,7 @@ class Simulation:
         return bool(np.isfinite(field[gy, gx]))
 
     def run(self, progress: Optional[Callable[[float], None]] = None) -> str:
-        """Runs to the end; returns the status ("reached", "unreachable", "stranded" or "timeout")."""
+        """Runs to the end; returns the status ("reached", "unreachable", "stranded", "timeout" or "violated")."""
         for agent in [self.operator, *self.robots]:
             agent.trajectory.append((0.0, *agent.view.position))
         if not self.goal_safely_reachable():
