@@ -23,6 +23,9 @@
   <arg name="range_noise" default="0.0" doc="platform stage: laser range noise, standard deviation [m]"/>
   <arg name="resolution" default="0.2" doc="platform stage: the mappers' cell size [m] (the mission resolution)"/>
   <arg name="inflation_radius" default="0.45" doc="platform stage: navigators' obstacle inflation [m]; 0.45 &gt; the Scout-mini's circumscribed radius (0.42), so a robot can always turn where it stands"/>
+  <arg name="fail" default="" doc="robots that fail, e.g. '1@100 2@300' (ROBOT@TIME [s]): they stop and fall silent; empty: the mission's faults"/>
+  <arg name="packet_loss" default="-1" doc="probability that one delivery attempt is lost, retried while in range; negative: the mission's"/>
+  <arg name="pose_noise" default="-1" doc="platform kinematic: bound of each robot's pose error on its map [m]; negative: the mission's"/>
   <arg name="stage" value="$(eval arg('platform') == 'stage')"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -38,6 +41,8 @@
     <param name="out" value="$(arg out)"/>
     <param name="exit_on_done" value="$(arg exit)"/>
     <param name="platform" value="$(arg platform)"/>
+    <param name="fail" value="$(arg fail)" type="str"/>
+    <param name="pose_noise" value="$(arg pose_noise)" type="double"/>
   </node>
 
   <group if="$(arg stage)">
@@ -74,6 +79,8 @@
     <param name="mission" value="$(arg mission)"/>
     <param name="worlds_dir" value="$(find bodyguards)/worlds"/>
     <param name="log_path" value="$(arg out)/relay_log.jsonl"/>
+    <param name="packet_loss" value="$(arg packet_loss)" type="double"/>
+    <param name="seed" value="$(arg seed)"/>
   </node>
 
   <group ns="operator">

@@ -292,3 +292,20 @@ def test_ring_neighbours_give_up_on_a_failed_robot_and_the_ring_carries_on():
         assert samples[-1][1] is None, name  # and gave up in the end
     assert len(given_up) == 2
     assert any(has for t, has in others if t > max(given_up))  # the ring closed around it: 0 and 2 meet on
+
+
+def test_failure_lists_and_overrides_are_the_cli_and_the_graph_nodes_one_rule():
+    from bodyguards.world.faults import FaultSpec, RobotFailure, parse_failures, with_overrides
+
+    assert parse_failures("1@100 2@250.5") == parse_failures("1@100,2@250.5") == (
+        RobotFailure(1, 100.0), RobotFailure(2, 250.5))
+    assert parse_failures("  ") == ()
+    with pytest.raises(ValueError, match="'2-250'"):
+        parse_failures("1@100 2-250")
+    mission = FaultSpec(failures=(RobotFailure(0, 5.0),), packet_loss=0.1, pose_noise=0.2)
+    assert with_overrides(mission) is mission
+    changed = with_overrides(mission, failures=[RobotFailure(1, 9.0)], packet_loss=0.3)
+    assert changed == FaultSpec(failures=(RobotFailure(1, 9.0),), packet_loss=0.3, pose_noise=0.2)
+    assert with_overrides(mission, failures=()).failures == ()
+    with pytest.raises(ValueError, match="packet_loss"):
+        with_overrides(mission, packet_loss=1.5)

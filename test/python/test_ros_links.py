@@ -61,3 +61,45 @@ def test_contacts_after_a_gap_are_new_events():
     assert tracker.update(up, 14.0) is None  # 9 s since the last contact: the same event
     assert tracker.update(up, 30.0).kind == "return"
     assert tracker.update(Link("robot_0", "robot_1", True), 30.0).kind == "meeting"
+
+
+def test_a_failed_robots_links_are_down_for_good():
+    from bodyguards.graph.links import RelayFaults
+
+    faults = RelayFaults()
+    up = Link("robot_0", "robot_1", True, "", 2.0, True)
+    assert faults.silenced(up) is up
+    faults.set_failed({"robot_1": 100.0})
+    down = faults.silenced(up)
+    assert not down.connected and down.reason == "robot_1 has failed at 100 s"
+    assert (down.distance, down.line_of_sight) == (2.0, True)
+    assert faults.silenced(Link("operator", "robot_0", True)).connected
+
+
+def test_lost_deliveries_are_seeded_and_retried_until_through_replaced_or_out_of_range():
+    from bodyguards.graph.links import LOST, RelayFaults
+
+    def losses(seed):
+        faults = RelayFaults(0.5, seed)
+        return [bool(faults.attempt("robot_0", "operator", k)) for k in range(200)]
+
+    assert losses(4) == losses(4) != losses(5)
+    assert 70 < sum(losses(4)) < 130
+
+    faults = RelayFaults(1.0)
+    reason = faults.attempt("robot_0", "operator", "packet 1")
+    assert reason.startswith(LOST) and faults.model.lost_exchanges == 1
+    assert faults.retries() == [("robot_0", "operator", "packet 1")]
+    faults.attempt("robot_0", "operator", "packet 2")  # lost again: only the newest is kept
+    assert faults.retries() == [("robot_0", "operator", "packet 2")]
+    faults.replace("robot_0", "operator")  # the sender's next packet is on its way
+    assert faults.retries() == []
+    faults.attempt("robot_0", "operator", "packet 3")
+    faults.give_up("robot_0", "operator")  # out of range: not retried
+    assert faults.retries() == []
+    faults.attempt("robot_1", "robot_0", "packet 4")
+    faults.set_failed({"robot_1": 5.0})  # a dead robot's packet is not retried
+    assert faults.retries() == []
+
+    none = RelayFaults(0.0)
+    assert all(none.attempt("robot_0", "operator", k) == "" for k in range(50)) and none.retries() == []

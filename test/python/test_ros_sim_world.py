@@ -94,3 +94,60 @@ def test_robots_see_only_by_their_own_sensing():
     assert all(np.count_nonzero(g.data >= 0) > 0 for g in own)
     assert not (own[0].data >= 0).all()
     assert own[0].origin == pytest.approx(w.local_geometry("robot_0").origin)
+
+
+def faulty_world(faults, robots: int = 1, mission: str = "tiny_rooms") -> SimWorld:
+    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=3, robots=robots,
+                           config=SimConfig(dt=0.5, time_limit=600.0), faults=faults)
+    w = SimWorld(sim)
+    assert w.start() is None
+    return w
+
+
+def test_a_failed_robot_stops_senses_nothing_and_its_goals_are_aborted():
+    from bodyguards.world.faults import FaultSpec, RobotFailure
+
+    w = faulty_world(FaultSpec(failures=(RobotFailure(0, 5.0),)), robots=2)
+    failed, other = w.sim.robots
+    w.set_goal(0, (6.5, 1.5))
+    w.set_goal(1, (6.5, 1.5))
+    ended = []
+    while w.sim.t < 5.0:
+        ended += w.step()
+    assert w.failed() == {} and not ended
+    ended = w.step()
+    assert w.failed() == {"robot_0": 5.0}
+    assert [(i, nav.status, nav.reason) for i, nav in ended] == [(0, "aborted", "the robot has failed")]
+    where, version = failed.view.position, failed.view.knowledge.version
+    before_other = other.view.position
+    for _ in range(10):
+        w.step()
+    assert failed.view.position == where and failed.view.knowledge.version == version
+    assert other.view.position != before_other  # the other robot goes on
+    w.set_goal(0, (1.5, 1.5))  # a goal sent to a failed robot ends aborted at the next step
+    ended = w.step()
+    assert [(i, nav.status) for i, nav in ended] == [(0, "aborted")] and failed.view.position == where
+    w.cancel(0)
+    assert failed.view.plan.mode == "failed"
+
+
+def test_a_lone_robot_failing_strands_the_operator_in_the_graph_world_too():
+    from bodyguards.world.faults import FaultSpec, RobotFailure
+
+    w = faulty_world(FaultSpec(failures=(RobotFailure(0, 1.0),)))
+    while w.sim.status is None:
+        w.step()
+    assert w.sim.status == "stranded" and w.sim.t < 30.0
+
+
+def test_pose_noise_shifts_what_a_world_moved_robot_maps():
+    from bodyguards.world.faults import FaultSpec
+
+    clean, noisy = faulty_world(FaultSpec()), faulty_world(FaultSpec(pose_noise=1.0))
+    for w in (clean, noisy):
+        w.set_goal(0, (6.5, 1.5))
+        while w.sim.t < 20.0:
+            w.step()
+    assert noisy.sim.faults.pose_error(0, 0.0) != (0.0, 0.0)
+    assert not np.array_equal(clean.sim.robots[0].view.knowledge.grid.data,
+                              noisy.sim.robots[0].view.knowledge.grid.data)

@@ -46,7 +46,9 @@ def transform(parent, child, x, y, yaw):
     return msg
 
 
-class RelayTest(unittest.TestCase):
+class RelayHarness(unittest.TestCase):
+    """Plays two robots to the relay: their frames and poses on tf, robot_0's packets, robot_1's inbox."""
+
     @classmethod
     def setUpClass(cls):
         rospy.init_node("comm_relay_check")
@@ -117,6 +119,9 @@ class RelayTest(unittest.TestCase):
         with self.lock:
             return None, self.deliveries[-1] if self.deliveries else None
 
+
+
+class RelayTest(RelayHarness):
     def test_1_in_range_and_sight_it_delivers_in_the_receivers_frame(self):
         self.place((6.0, 2.0), (10.0, 2.0))  # 4 m apart, through the door
         got, record = self.send_and_wait(1)

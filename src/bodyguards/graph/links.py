@@ -3,18 +3,25 @@
 In simulation the condition is the embedded simulator's (range and line of sight on the
 ground-truth map, :func:`bodyguards.sim.comm.in_contact`); on hardware it is a measured link
 quality against the threshold ``c`` of ``eq:com``. Contacts after a gap are communication
-events, as in the simulator.
+events, as in the simulator. :class:`RelayFaults` are the faults the relay injects, the
+embedded simulator's: a failed robot's radio is dead, and each delivery attempt is lost with
+the packet-loss probability (drawn by the simulator's own :class:`FaultModel`) and retried
+while the link holds.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, Optional, Tuple
+from typing import Dict, Generic, List, Mapping, Optional, Tuple, TypeVar
 
 from bodyguards import core
 from bodyguards.graph.packets import OPERATOR
 from bodyguards.sim import comm
+from bodyguards.sim.faults import FaultModel
+from bodyguards.world.faults import FaultSpec
+
+LOST = "lost"  # the reason a delivery the packet loss dropped starts with
 
 
 @dataclass(frozen=True)
@@ -136,3 +143,67 @@ class ContactTracker:
             return None
         kind = "return" if OPERATOR in key else "meeting"
         return ContactEvent(t, kind, key)
+
+
+P = TypeVar("P")
+
+
+class RelayFaults(Generic[P]):
+    """Failed robots and lost deliveries: the faults the comm relay injects.
+
+    A failed robot's links are down for good. Each delivery attempt on a link that holds is
+    lost with ``packet_loss``; a lost packet is kept and attempted again (:meth:`retries`) while
+    the link holds, until it is delivered or a newer packet of the same sender replaces it.
+
+    Args:
+        packet_loss: probability in [0, 1] that one delivery attempt is lost.
+        seed: seeds the draws (the simulator's packet-loss stream of that seed).
+    """
+
+    def __init__(self, packet_loss: float = 0.0, seed: int = 0):
+        self.model = FaultModel(FaultSpec(packet_loss=packet_loss), seed)
+        self.failed: Dict[str, float] = {}
+        self._pending: Dict[Tuple[str, str], P] = {}
+
+    @property
+    def packet_loss(self) -> float:
+        """The probability that one delivery attempt is lost."""
+        return self.model.spec.packet_loss
+
+    def set_failed(self, robots: Mapping[str, float]) -> None:
+        """The robots that have failed so far, and when [s]; their pending packets are dropped."""
+        self.failed = dict(robots)
+        for key in [k for k in self._pending if k[0] in self.failed or k[1] in self.failed]:
+            del self._pending[key]
+
+    def silenced(self, link: Link) -> Link:
+        """``link`` as the radios see it: down if either end has failed."""
+        for name in (link.a, link.b):
+            if name in self.failed:
+                return Link(link.a, link.b, False, f"{name} has failed at {self.failed[name]:g} s", link.distance,
+                            link.line_of_sight, link.quality)
+        return link
+
+    def attempt(self, sender: str, receiver: str, packet: P) -> str:
+        """One delivery attempt of ``packet`` on a link that holds: "" if it gets through.
+
+        A lost packet is kept for :meth:`retries` (replacing any older one of the same pair).
+        """
+        key = (sender, receiver)
+        if self.model.exchange_lost():
+            self._pending[key] = packet
+            return f"{LOST} (packet loss {self.packet_loss:g}; retried while in range)"
+        self._pending.pop(key, None)
+        return ""
+
+    def replace(self, sender: str, receiver: str) -> None:
+        """A newer packet of ``sender`` for ``receiver`` is on its way: the older one is not retried."""
+        self._pending.pop((sender, receiver), None)
+
+    def retries(self) -> List[Tuple[str, str, P]]:
+        """The lost packets to attempt again, as ``(sender, receiver, packet)``."""
+        return [(s, r, packet) for (s, r), packet in self._pending.items()]
+
+    def give_up(self, sender: str, receiver: str) -> None:
+        """The link is down: a lost packet is retried only while in range."""
+        self._pending.pop((sender, receiver), None)

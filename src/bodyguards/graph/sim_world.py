@@ -16,6 +16,12 @@ with the true pose, :meth:`SimWorld.set_robot_map` with the robot's SLAM map for
 metrics). Nothing here moves a robot, routes a goal or senses a map for it then; the world
 still detects adversaries from the robots' true poses, walks the operator and runs the
 safety monitor and the mission's end.
+
+Faults are the engine's (:mod:`bodyguards.sim.faults`, from the simulation's fault model): a
+robot fails at its time (it stops, senses nothing and its navigation goal ends aborted; who
+stops its radio is the comm relay's business, :meth:`SimWorld.failed` says whom), and a
+world-moved robot's scans carry the pose and range noise. A mission whose robots have all
+failed ends ``stranded`` as in the embedded simulator.
 """
 
 from __future__ import annotations
@@ -28,7 +34,7 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.graph.frames import GridGeometry, Pose2D, warp
-from bodyguards.sim.engine import GOAL_TOLERANCE, Agent, Event, Simulation
+from bodyguards.sim.engine import Agent, Event, Simulation
 from bodyguards.sim.strategy_api import Plan
 
 GOAL_REACHED_M = 1e-3  # [m] the simulated base stops exactly on its goal
@@ -116,9 +122,15 @@ class SimWorld:
 
     # ---- inputs ------------------------------------------------------------------------
     def set_goal(self, index: int, goal: core.Point) -> Navigation:
-        """A new navigation goal [m, world] for robot ``index``; replaces any other."""
+        """A new navigation goal [m, world] for robot ``index``; replaces any other.
+
+        A failed robot's goal ends aborted at the next step.
+        """
         nav = Navigation(goal)
         self.navigation[index] = nav
+        if self.sim.robots[index].failed_at is not None:
+            nav.status, nav.reason = "aborted", "the robot has failed"
+            return nav
         self._route(index, nav)
         return nav
 
@@ -126,7 +138,8 @@ class SimWorld:
         """Stops robot ``index``."""
         self.navigation.pop(index, None)
         robot = self.sim.robots[index]
-        robot.view.plan = Plan((), "idle")
+        if robot.failed_at is None:
+            robot.view.plan = Plan((), "idle")
 
     def set_operator_path(self, waypoints: Sequence[core.Point]) -> None:
         """The operator walks these waypoints [m, world] from where it stands."""
@@ -282,8 +295,10 @@ class SimWorld:
             self._started = True
             for agent in self.agents():
                 agent.trajectory.append((0.0, *agent.view.position))
-        ended = self._step_tracked(dt) if self.tracked else self._step_robots(dt)
+        ended = [(index, self._fail(index)) for index in self._new_failures()]
+        ended += self._step_tracked(dt) if self.tracked else self._step_robots(dt)
         operator = sim.operator
+        before = operator.view.position
         if not self._move(operator, dt):
             operator.view.plan = Plan((), "wait")
         operator.trajectory.append((sim.t + dt, *operator.view.position))
@@ -292,27 +307,38 @@ class SimWorld:
         if sim.t >= sim._next_history:
             sim._record_history()
         sim.t += dt
-        if math.dist(operator.view.position, sim.params.goal) <= GOAL_TOLERANCE:
-            sim.reach_time = sim.t
-            sim.status = "reached"
-        elif sim.t >= sim.config.time_limit:
-            sim.status = "timeout"
+        sim.conclude_step(before)
         return ended
 
+    # ---- faults ------------------------------------------------------------------------
+    def failed(self) -> Dict[str, float]:
+        """The robots that have failed, by name, and when [s]."""
+        return {r.view.name: r.failed_at for r in self.sim.robots if r.failed_at is not None}
+
+    def _new_failures(self) -> List[int]:
+        return [r.view.index for r in self.sim.apply_failures()]
+
+    def _fail(self, index: int) -> Navigation:
+        """Robot ``index`` has failed (the engine stopped it): its goal, if any, ends aborted."""
+        nav = self.navigation.pop(index, None) or Navigation(self.sim.robots[index].view.position)
+        nav.status, nav.reason = "aborted", "the robot has failed"
+        return nav
+
     def _step_tracked(self, dt: float) -> List[Tuple[int, Navigation]]:
-        for robot in self.sim.robots:
+        for robot in self.sim.working_robots():
             self._detect(robot)
+        for robot in self.sim.robots:
             robot.trajectory.append((self.sim.t + dt, *robot.view.position))
         return []
 
     def _step_robots(self, dt: float) -> List[Tuple[int, Navigation]]:
         sim = self.sim
-        for robot in sim.robots:
+        for robot in sim.working_robots():
             sim._sense(robot)
         ended: List[Tuple[int, Navigation]] = []
         for index, nav in list(self.navigation.items()):
             robot = sim.robots[index]
-            if nav.map_version != robot.view.knowledge.version:
+            if nav.status == "active" and nav.map_version != robot.view.knowledge.version:
                 nav.map_version = robot.view.knowledge.version
                 if self._blocked(index, nav):
                     self._route(index, nav)
@@ -321,6 +347,9 @@ class SimWorld:
             if nav.status != "active":
                 ended.append((index, self.navigation.pop(index)))
         for index, robot in enumerate(sim.robots):
+            if robot.failed_at is not None:
+                robot.trajectory.append((sim.t + dt, *robot.view.position))
+                continue  # it stands where it failed
             if not self._move(robot, dt) and index in self.navigation:
                 self._route(index, self.navigation[index])  # hit a wall it had not seen: plan again
             robot.trajectory.append((sim.t + dt, *robot.view.position))

@@ -8,6 +8,12 @@ poses, frames related by a rigid transform from tf; the map warped with OpenCV, 
 ``multirobot_map_merge`` does with known poses), so the receiver merges it cell by cell.
 Every delivery and drop is logged (rosout at debug level, ``comm/deliveries``, and a JSON-lines
 file), link states and communication events are published for the screen and the metrics.
+
+It injects the radio's faults (:class:`bodyguards.graph.links.RelayFaults`): a robot named on
+``/mission/failed_robots`` has a dead radio, and each delivery attempt is lost with
+``~packet_loss`` (default: the mission's ``faults: packet_loss`` in simulation, none on
+hardware), seeded by ``~seed``; a lost packet is attempted again every ``~link_period`` while
+the link holds, until it gets through or the sender's next packet replaces it.
 """
 
 from __future__ import annotations
@@ -28,9 +34,9 @@ from bodyguards import core
 from bodyguards.graph.briefing import resolve_mission
 from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
-from bodyguards.graph.links import ContactTracker, Link, MeasuredLinks, SimulatedLinks
+from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, RelayFaults, SimulatedLinks
 from bodyguards.graph.packets import Packet, PacketError, is_agent, transform_packet
-from bodyguards.msg import CommEvent, InfoPacket, LinkState
+from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkState
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
@@ -59,6 +65,8 @@ class RelayParams:
     log_path: str
     limits: PacketLimits
     diagnostics_period: float
+    packet_loss: float
+    seed: int
 
 
 def read_params() -> RelayParams:
@@ -92,7 +100,16 @@ def read_params() -> RelayParams:
         log_path=params.get("log_path", "", str),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
+        packet_loss=_packet_loss(params.get("packet_loss", -1.0, float)),
+        seed=params.get("seed", 0, int),
     )
+
+
+def _packet_loss(value: float) -> float:
+    """``~packet_loss``: a probability, or negative for the mission's."""
+    if value > 1.0:
+        raise params.ParamError(f"~packet_loss: must be in [0, 1] (or negative: the mission's), got {value:g}")
+    return value
 
 
 class CommRelay:
@@ -104,18 +121,22 @@ class CommRelay:
         self.lock = threading.Lock()
         self.geometry: Dict[str, GridGeometry] = {}
         self.frames: Dict[str, str] = {}
-        self.counts = {"delivered": 0, "dropped": 0, "malformed": 0}
+        self.counts = {"delivered": 0, "dropped": 0, "lost": 0, "malformed": 0}
         self.rejects = RejectCounter()
         self.simulated: Optional[SimulatedLinks] = None
         self.measured: Optional[MeasuredLinks] = None
+        packet_loss = max(0.0, p.packet_loss)
         if p.mode == "sim":
             from bodyguards.world.errors import WorldError
             from bodyguards.world.mission import load_mission  # ground truth: simulation only
 
             try:
-                truth = load_mission(resolve_mission(p.mission, Path(p.worlds_dir))).truth
+                loaded = load_mission(resolve_mission(p.mission, Path(p.worlds_dir)))
             except (FileNotFoundError, WorldError) as err:
                 raise params.ParamError(f"~mission: {err}") from None
+            truth = loaded.truth
+            if p.packet_loss < 0:
+                packet_loss = loaded.faults.packet_loss
             # The team and range as the sim node announced them (it may override the file's).
             mission = params.wait_for_briefing(p.startup_timeout)
             comm_range = p.comm_range if p.comm_range > 0 else mission.comm_range
@@ -129,6 +150,8 @@ class CommRelay:
             self.measured = MeasuredLinks(p.quality_threshold, p.link_timeout)
             rospy.Subscriber("link_quality", LinkState, self.on_quality, queue_size=32)
         self.contacts = ContactTracker(p.event_gap)
+        self.faults: RelayFaults[Packet] = RelayFaults(packet_loss, p.seed)
+        rospy.Subscriber("/mission/failed_robots", FailedRobots, self.on_failed, queue_size=4)
         self.log = None
         if p.log_path:
             Path(p.log_path).parent.mkdir(parents=True, exist_ok=True)
@@ -144,10 +167,11 @@ class CommRelay:
             rospy.Subscriber(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "comm_relay", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.link_period), self.tick)
-        rospy.loginfo("comm_relay: %s mode, agents %s, delivering to %s%s", p.mode, ", ".join(p.agents),
+        rospy.loginfo("comm_relay: %s mode, agents %s, delivering to %s%s%s", p.mode, ", ".join(p.agents),
                       ", ".join(p.receivers),
                       f", comm range {self.simulated.comm_range:g} m" if self.simulated else
-                      f", quality threshold {p.quality_threshold:g}")
+                      f", quality threshold {p.quality_threshold:g}",
+                      f", packet loss {packet_loss:g} (seed {p.seed})" if packet_loss > 0 else "")
 
     # ---- links --------------------------------------------------------------------------
     def frame_of(self, name: str) -> str:
@@ -163,9 +187,22 @@ class CommRelay:
         """Whether ``eq:com`` holds between ``a`` and ``b`` now."""
         pa, pb = self.position(a), self.position(b)
         if self.simulated is not None:
-            return self.simulated.link(a, b, pa, pb)
+            return self.faults.silenced(self.simulated.link(a, b, pa, pb))
         distance = math.dist(pa, pb) if pa is not None and pb is not None else math.nan
-        return self.measured.link(a, b, t, distance)
+        return self.faults.silenced(self.measured.link(a, b, t, distance))
+
+    def on_failed(self, msg: FailedRobots) -> None:
+        """The robots that have failed: their radios are dead from now on."""
+        if len(msg.times) != len(msg.robots) or not all(is_agent(r) for r in msg.robots):
+            rospy.logwarn("/mission/failed_robots: malformed message from %s (%d robots, %d times); ignored",
+                          caller(msg), len(msg.robots), len(msg.times))
+            return
+        with self.lock:
+            new = set(msg.robots) - set(self.faults.failed)
+            self.faults.set_failed(dict(zip(msg.robots, msg.times)))
+        if new:
+            rospy.loginfo("comm_relay: %s failed: nothing more from or to %s", ", ".join(sorted(new)),
+                          "it" if len(new) == 1 else "them")
 
     def on_quality(self, msg: LinkState) -> None:
         """A link-quality reading from a radio (hardware mode)."""
@@ -207,25 +244,47 @@ class CommRelay:
             if receiver == packet.sender or (packet.receiver and packet.receiver != receiver):
                 continue
             with self.lock:
-                link = self.link(packet.sender, receiver, t)
-                target = self.geometry.get(receiver)
-            reason = link.reason
-            if link.connected:
-                frame = self.frame_of(receiver)
-                pose = params.lookup(self.buffer, frame, packet.frame)
-                if pose is None:
-                    reason = f"no transform from {packet.frame} to {frame}"
-                else:
+                self.faults.replace(packet.sender, receiver)
+            self._deliver(packet, receiver, t)
+
+    def _deliver(self, packet: Packet, receiver: str, t: float) -> None:
+        """One attempt to deliver ``packet`` to ``receiver``, recorded."""
+        with self.lock:
+            link = self.link(packet.sender, receiver, t)
+            target = self.geometry.get(receiver)
+        reason = link.reason
+        if link.connected:
+            frame = self.frame_of(receiver)
+            pose = params.lookup(self.buffer, frame, packet.frame)
+            if pose is None:
+                reason = f"no transform from {packet.frame} to {frame}"
+            else:
+                with self.lock:
+                    reason = self.faults.attempt(packet.sender, receiver, packet)
+                if not reason:
                     moved = transform_packet(packet, pose, frame, target)
                     self.inboxes[receiver].publish(convert.packet_msg(moved))
-            self._record(packet, receiver, link, reason, t)
+        self._record(packet, receiver, link, reason, t)
+
+    def _retry(self, t: float) -> None:
+        """Lost packets again, while their links hold."""
+        with self.lock:
+            pending = self.faults.retries()
+        for sender, receiver, packet in pending:
+            with self.lock:
+                up = self.link(sender, receiver, t).connected
+                if not up:
+                    self.faults.give_up(sender, receiver)
+            if up:
+                self._deliver(packet, receiver, t)
 
     def _record(self, packet: Packet, receiver: str, link: Link, reason: str, t: float) -> None:
         delivered = link.connected and not reason
         self.counts["delivered" if delivered else "dropped"] += 1
+        self.counts["lost"] += reason.startswith(LOST)
         rospy.logdebug("comm_relay: %s packet %d %s -> %s%s", "delivered" if delivered else "dropped", packet.seq,
                        packet.sender, receiver, "" if delivered else f" ({reason})")
-        self.pub_deliveries.publish(self._link_msg(packet.sender, receiver, delivered, link, t))
+        self.pub_deliveries.publish(self._link_msg(packet.sender, receiver, delivered, link, t, reason))
         if self.log is not None:
             record = {"t": round(t, 3), "seq": packet.seq, "sender": packet.sender, "receiver": receiver,
                       "delivered": delivered, "reason": reason,
@@ -235,17 +294,22 @@ class CommRelay:
             self.log.write(json.dumps(record) + "\n")
             self.log.flush()
 
-    def _link_msg(self, a: str, b: str, connected: bool, link: Link, t: float) -> LinkState:
+    def _link_msg(self, a: str, b: str, connected: bool, link: Link, t: float, reason: Optional[str] = None
+                  ) -> LinkState:
         msg = LinkState(a=a, b=b, connected=connected, distance=link.distance, line_of_sight=link.line_of_sight,
-                        quality=link.quality)
+                        quality=link.quality, reason=link.reason if reason is None else reason)
         msg.header.stamp = convert.stamp_of(t)
         msg.header.frame_id = self.p.world_frame
         return msg
 
     # ---- link states, events, markers ---------------------------------------------------------
     def tick(self, event=None) -> None:
-        """Evaluates every pair: link states, communication events, link markers."""
+        """Retries lost packets; evaluates every pair: link states, communication events, link markers."""
         t = rospy.get_time()
+        try:
+            self._retry(t)
+        except Exception:  # one bad retry must not stop the link states
+            rospy.logerr("comm_relay: error retrying lost packets:\n%s", traceback.format_exc())
         segments = []
         names = self.p.agents
         for i, a in enumerate(names):
@@ -268,7 +332,8 @@ class CommRelay:
 
     def close(self) -> None:
         """Closes the log and reports the counts."""
-        rospy.loginfo("comm_relay: %(delivered)d delivered, %(dropped)d dropped, %(malformed)d malformed",
+        rospy.loginfo("comm_relay: %(delivered)d delivered, %(dropped)d dropped (%(lost)d lost), "
+                      "%(malformed)d malformed",
                       self.counts)
         if self.log is not None:
             self.log.close()

@@ -11,6 +11,13 @@ has found and the operator's pose, and walks the simulated operator along the op
 safe path. Ground truth (the map, the adversaries) stays inside this node and the comm relay.
 When the operator reaches the goal (or time runs out) it writes ``summary.json`` (the fields
 of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``.
+
+It is also the fault injector of the simulated world (the mission's ``faults:``, or ``~fail``,
+``~pose_noise`` and ``~range_noise`` in their place; the comm relay applies ``packet_loss``):
+a robot that fails stops where it is (on the kinematic platform here, on the Stage-style one
+stage_sim stops it), its ``move_base`` goals are aborted, and ``/mission/failed_robots``
+(latched) tells stage_sim and the comm relay, which carries nothing from or to it from then on.
+Pose and range noise act on the kinematic platform's sensing, as in the embedded simulator.
 """
 
 from __future__ import annotations
@@ -37,8 +44,9 @@ from std_msgs.msg import Bool, String
 from bodyguards import core
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.links import LOST
 from bodyguards.graph.sim_world import Navigation, SimWorld
-from bodyguards.msg import AdversaryArray, CommEvent
+from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkState
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
@@ -46,6 +54,7 @@ from bodyguards.sim.command import METHODS, format_summary
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation
+from bodyguards.world.faults import FaultSpec, parse_failures, with_overrides
 
 TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": mission time t is ROS time t + 1 s, as in the bags
 PLATFORMS = ("kinematic", "stage")
@@ -70,6 +79,21 @@ class SimNodeParams:
     exit_on_done: bool
     world_frame: str
     startup_timeout: float
+    fail: str
+    pose_noise: float
+    range_noise: float
+
+    def faults(self, mission_faults: FaultSpec) -> FaultSpec:
+        """The mission's faults with the parameters given in their place."""
+        try:
+            failures = parse_failures(self.fail) if self.fail.strip() else None
+        except ValueError as err:
+            raise params.ParamError(f"~fail: {err}") from None
+        try:
+            return with_overrides(mission_faults, failures, None, self.pose_noise if self.pose_noise >= 0 else None,
+                                  self.range_noise if self.range_noise >= 0 else None)
+        except ValueError as err:
+            raise params.ParamError(f"~{err}") from None
 
 
 def read_params() -> SimNodeParams:
@@ -90,6 +114,9 @@ def read_params() -> SimNodeParams:
         exit_on_done=params.get("exit_on_done", True, bool),
         world_frame=params.get("world_frame", "world", str),
         startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
+        fail=params.get("fail", "", str),
+        pose_noise=params.get("pose_noise", -1.0, float),
+        range_noise=params.get("range_noise", -1.0, float),
     )
 
 
@@ -116,8 +143,10 @@ class SimNode:
             path = briefing.resolve_mission(p.mission, Path(p.worlds_dir))
             mission = load_mission(path)
             config = SimConfig(dt=p.dt, time_limit=p.time_limit or mission.time_limit)
+            faults = p.faults(mission.faults)
             sim = build_simulation(mission, METHODS[p.method](), seed=p.seed, robots=p.robots or None,
-                                   comm_range=p.comm_range if p.comm_range > 0 else None, config=config)
+                                   comm_range=p.comm_range if p.comm_range > 0 else None, config=config,
+                                   faults=faults)
         except (WorldError, OSError, ValueError) as err:
             raise params.ParamError(f"~mission: {err}") from None
         self.mission = mission
@@ -137,6 +166,7 @@ class SimNode:
         self._map_versions: Dict[str, int] = {}
         self._map_sent: Dict[str, float] = {}
         self._detected: Dict[str, int] = {}
+        self._announced: set = set()  # failed robots logged so far
         self.wall0 = time.monotonic()
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
@@ -146,6 +176,10 @@ class SimNode:
         self.pub_detected = {n: rospy.Publisher(f"/{n}/detected_adversaries", AdversaryArray, **latched)
                              for n in self.names}
         self.pub_operator = rospy.Publisher("/operator/pose", PoseStamped, queue_size=2)
+        self.pub_failed = rospy.Publisher("/mission/failed_robots", FailedRobots, **latched)
+        if self.stage and (faults.pose_noise > 0 or faults.range_noise > 0):
+            rospy.logwarn("sim_node: pose_noise and range_noise act on the kinematic platform only; "
+                          "platform:=stage maps from exact odometry and full-range scans")
         self.pub_clock = self.pub_maps = self.pub_odom = None
         self.servers: List[actionlib.SimpleActionServer] = []
         self.tracker: Optional[StageRobots] = None
@@ -165,12 +199,14 @@ class SimNode:
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
+        rospy.Subscriber("/comm/deliveries", LinkState, self.on_delivery, queue_size=64)
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
         rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
         self._publish_clock()
         self._publish_static()
+        self._publish_failed()
         pace = "on stage_sim's clock" if self.stage else f"{p.rate:.3g} x real time"
         rospy.loginfo("sim_node: mission %s, %d robots, seed %d, %s, %s platform, %s", mission.name,
                       len(self.names), p.seed, p.method, p.platform, pace)
@@ -247,6 +283,12 @@ class SimNode:
             self.world.add_event(msg.header.stamp.to_sec() - self.clock_offset, msg.kind, agents,
                                  convert.xy(msg.position))
 
+    def on_delivery(self, msg: LinkState) -> None:
+        """A packet the relay delivered or dropped: lost ones count as lost exchanges."""
+        if msg.reason.startswith(LOST):
+            with self.lock:
+                self.world.sim.faults.lost_exchanges += 1
+
     # ---- the loop -----------------------------------------------------------------------
     def _apply_requests(self) -> None:
         while self.requests:
@@ -280,7 +322,9 @@ class SimNode:
             self._apply_requests()
             report = self.world.sim.safety.report
             before = (report.risk_entries, report.unknown_entries)
+            failed_before = len(self.world.failed())
             ended = self.world.step(dt)
+            failed_now = len(self.world.failed()) != failed_before
             finished = [(i, self.nav_seq.pop(i, -1), nav) for i, nav in ended]
             after = (report.risk_entries, report.unknown_entries)
             where = self.world.sim.operator.view.position
@@ -290,8 +334,22 @@ class SimNode:
                           self.world.sim.t, kind, *where)
         for i, seq, nav in finished:
             self._finish(i, seq, nav)
+        if failed_now:
+            self._publish_failed()
         self._publish_clock()
         self._publish_state()
+
+    def _publish_failed(self) -> None:
+        with self.lock:
+            failed = self.world.failed()
+        for name, t in failed.items():
+            if name not in self._announced:
+                self._announced.add(name)
+                rospy.logwarn("sim_node: %s has failed at %.1f s: it stops and falls silent", name, t)
+        msg = FailedRobots(robots=list(failed), times=list(failed.values()))
+        msg.header.stamp = rospy.Time.from_sec(self.ros_t)
+        msg.header.frame_id = self.p.world_frame
+        self.pub_failed.publish(msg)
 
     def _publish_state(self) -> None:
         stamp = rospy.Time.from_sec(self.ros_t)

@@ -28,6 +28,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
 from bodyguards.graph import briefing
+from bodyguards.msg import FailedRobots
 from bodyguards.platform.diff_drive import DiffDrive, DriveLimits, DriveState
 from bodyguards.platform.footprint import Footprint
 from bodyguards.platform.laser import Laser
@@ -172,6 +173,8 @@ class StagePlatform:
         self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4) if p.publish_clock else None
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        self.failed: set = set()  # robots that have failed: no motion, no scans
+        rospy.Subscriber("/mission/failed_robots", FailedRobots, self.on_failed, queue_size=4)
         self.cmd_topics = [rospy.Subscriber(f"{robot.name}/cmd_vel", Twist, self.on_cmd_vel, callback_args=i,
                                             queue_size=4).resolved_name for i, robot in enumerate(self.robots)]
         self._publish_clock()
@@ -209,6 +212,15 @@ class StagePlatform:
             self.robots[i].cmd = (float(v), float(w))
             self.robots[i].cmd_t = self.t
 
+    def on_failed(self, msg: FailedRobots) -> None:
+        """Robots that have failed (sim_node's fault injector): they stop and their lasers fall silent."""
+        names = {robot.name for robot in self.robots}
+        with self.lock:
+            new = (set(msg.robots) & names) - self.failed
+            self.failed |= new
+        for name in sorted(new):
+            rospy.logwarn("stage_sim: %s has failed: it stops and its laser falls silent", name)
+
     def step(self) -> None:
         """Advances every robot by one interval and publishes the clock, tf, odometry and scans."""
         dt = self.setup.interval
@@ -216,7 +228,7 @@ class StagePlatform:
             self.t += dt
             for robot in self.robots:
                 fresh = self.p.cmd_timeout <= 0 or self.t - robot.cmd_t <= self.p.cmd_timeout + 1e-9
-                v, w = robot.cmd if fresh else (0.0, 0.0)
+                v, w = robot.cmd if fresh and robot.name not in self.failed else (0.0, 0.0)
                 state = robot.base.step(v, w, dt)
                 if state.stalled:
                     robot.stalls += 1
@@ -233,7 +245,8 @@ class StagePlatform:
             robot.pub_truth.publish(_odometry(self.p.world_frame, f"{name}/base_link", state.pose, state, stamp))
         self.tf.sendTransform(transforms)
         for robot in self.robots:
-            robot.pub_scan.publish(self._scan(robot, stamp))
+            if robot.name not in self.failed:
+                robot.pub_scan.publish(self._scan(robot, stamp))
 
     def _scan(self, robot: _Robot, stamp: rospy.Time) -> LaserScan:
         cfg = robot.laser.config

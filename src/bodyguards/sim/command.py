@@ -62,15 +62,10 @@ def mission_faults(mission, args):
     ``--fail`` (repeatable) replaces the mission's list of failures; ``--packet-loss``,
     ``--pose-noise`` and ``--range-noise`` replace the mission's values.
     """
-    spec = mission.faults
-    changes = {}
-    if getattr(args, "fail", None):
-        changes["failures"] = tuple(args.fail)
-    for name in ("packet_loss", "pose_noise", "range_noise"):
-        value = getattr(args, name, None)
-        if value is not None:
-            changes[name] = value
-    return dataclasses.replace(spec, **changes) if changes else spec
+    from bodyguards.world.faults import with_overrides
+
+    return with_overrides(mission.faults, getattr(args, "fail", None) or None, getattr(args, "packet_loss", None),
+                          getattr(args, "pose_noise", None), getattr(args, "range_noise", None))
 
 
 def check_main(args) -> int:

@@ -250,9 +250,7 @@ class Simulation:
         dt = self.config.dt
         for agent in [self.operator, *self.robots]:
             agent.view.contacts = set()
-        for r in self.robots:
-            if r.failed_at is None and self.t >= self.faults.failure_time(r.view.index):
-                self._fail(r)
+        self.apply_failures()
         working = self.working_robots()
         for r in working:
             self._sense(r)
@@ -275,7 +273,17 @@ class Simulation:
         if self.t >= self._next_history:
             self._record_history()
         self.t += dt
-        moved = math.dist(before, self.operator.view.position) > 1e-9
+        self.conclude_step(before)
+        for listener in self.listeners:
+            listener(self)
+
+    def conclude_step(self, operator_before: core.Point) -> None:
+        """After a step (``self.t`` advanced): whether the mission has ended, and how.
+
+        Args:
+            operator_before: where the operator stood before the step [m].
+        """
+        moved = math.dist(operator_before, self.operator.view.position) > 1e-9
         self._resting_since = None if moved else (self.t if self._resting_since is None else self._resting_since)
         if self.config.end_on_violation and self.safety.report.violations:
             self.status = "violated"
@@ -286,8 +294,13 @@ class Simulation:
             self.status = "stranded"
         elif self.t >= self.config.time_limit:
             self.status = "timeout"
-        for listener in self.listeners:
-            listener(self)
+
+    def apply_failures(self) -> List[Agent]:
+        """Fails every robot whose failure time has come; returns those that failed now."""
+        failed = [r for r in self.robots if r.failed_at is None and self.t >= self.faults.failure_time(r.view.index)]
+        for r in failed:
+            self._fail(r)
+        return failed
 
     def working_robots(self) -> List[Agent]:
         """The robots that have not failed."""

@@ -16,11 +16,12 @@ run's seed, so a run replays exactly.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Tuple
+from typing import Optional, Sequence, Tuple
 
-__all__ = ["FaultSpec", "RobotFailure", "parse_failure"]
+__all__ = ["FaultSpec", "RobotFailure", "parse_failure", "parse_failures", "with_overrides"]
 
 FAULT_KEYS = ("fail", "packet_loss", "pose_noise", "range_noise")
 
@@ -89,3 +90,29 @@ def parse_failure(text: str) -> RobotFailure:
     if failure.robot < 0 or not (math.isfinite(failure.time) and failure.time >= 0):
         raise ValueError(f"expected a robot index >= 0 and a time >= 0 [s], got {text!r}")
     return failure
+
+
+def parse_failures(text: str) -> Tuple[RobotFailure, ...]:
+    """``"1@100 2@250"`` (or comma-separated) -> the failures; ``""`` -> none.
+
+    Raises:
+        ValueError: naming the first item that is not ``ROBOT@TIME``.
+    """
+    return tuple(parse_failure(item) for item in text.replace(",", " ").split())
+
+
+def with_overrides(spec: FaultSpec, failures: Optional[Sequence[RobotFailure]] = None,
+                   packet_loss: Optional[float] = None, pose_noise: Optional[float] = None,
+                   range_noise: Optional[float] = None) -> FaultSpec:
+    """``spec`` with each given value in place of its own (None keeps the mission's).
+
+    ``failures`` replaces the whole list of failures, as ``bodyguards run --fail`` does.
+
+    Raises:
+        ValueError: naming the value out of range.
+    """
+    changes = {"failures": tuple(failures)} if failures is not None else {}
+    for name, value in (("packet_loss", packet_loss), ("pose_noise", pose_noise), ("range_noise", range_noise)):
+        if value is not None:
+            changes[name] = float(value)
+    return dataclasses.replace(spec, **changes) if changes else spec

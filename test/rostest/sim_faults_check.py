@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""rostest: a sim.launch mission with injected faults ends as it must, and the faults took effect.
+
+Parameters: ``~out`` (sim.launch's), ``~expect`` (the final status), ``~failed``
+(``robot_<i>@TIME``: the robot that fails and when [s]), ``~lossy`` (packet loss is on: some
+delivery attempts must be lost), ``~timeout`` (wall seconds to wait for the end, 80).
+
+Checked: the status and zero safety violations; ``/mission/failed_robots`` names the robot at
+its time; its odometry stands still from then on; the relay delivers nothing from or to it
+after it failed (its log); with packet loss, lost attempts are logged and counted in the summary.
+"""
+
+import json
+import math
+import threading
+import time
+import unittest
+from pathlib import Path
+
+import rospy
+import rostest
+from bodyguards.msg import FailedRobots
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool, String
+
+TIME_OFFSET_S = 1.0  # sim_node: ROS time = mission time + 1 s
+
+
+class SimFaultsTest(unittest.TestCase):
+    def test_the_mission_ends_as_expected_with_the_faults_in_effect(self):
+        rospy.init_node("sim_faults_check")
+        out = Path(rospy.get_param("~out"))
+        expect = rospy.get_param("~expect")
+        robot, when = rospy.get_param("~failed").split("@")
+        when = float(when)
+        lossy = rospy.get_param("~lossy", False)
+        lock = threading.Lock()
+        seen = {"done": False, "status": None, "failed": None, "odom": []}
+
+        def keep(key):
+            def callback(msg):
+                with lock:
+                    seen[key] = msg.data
+            return callback
+
+        def failed(msg):
+            with lock:
+                seen["failed"] = dict(zip(msg.robots, msg.times))
+
+        def odom(msg):
+            with lock:
+                p = msg.pose.pose.position
+                seen["odom"].append((msg.header.stamp.to_sec() - TIME_OFFSET_S, p.x, p.y))
+
+        rospy.Subscriber("/mission/done", Bool, keep("done"))
+        rospy.Subscriber("/mission/status", String, keep("status"))
+        rospy.Subscriber("/mission/failed_robots", FailedRobots, failed)
+        rospy.Subscriber(f"/{robot}/odom", Odometry, odom)
+        deadline = time.monotonic() + rospy.get_param("~timeout", 80.0)
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            with lock:
+                if seen["done"]:
+                    break
+            time.sleep(0.2)
+        self.assertTrue(seen["done"], f"the mission did not end in time (status {seen['status']})")
+        self.assertEqual(seen["status"], expect)
+        summary = json.loads((out / "summary.json").read_text())
+        self.assertEqual(summary["status"], expect)
+        self.assertEqual(summary["safety_violations"], 0)
+        self.assertTrue(summary["operator_known_safe"], "the operator did not end in known safe space")
+        self.assertEqual(summary["failed_robots"], [{"robot": robot, "time_s": when}])
+        self.assertEqual(seen["failed"], {robot: when})
+
+        with lock:
+            after = [(x, y) for t, x, y in seen["odom"] if t > when + 1.0]
+        self.assertTrue(after, f"no odometry of {robot} after it failed")
+        first = after[0]
+        self.assertTrue(all(math.dist(first, p) < 1e-9 for p in after), f"{robot} moved after it failed")
+
+        records = [json.loads(line) for line in (out / "relay_log.jsonl").read_text().splitlines()]
+        late = [r for r in records if robot in (r["sender"], r["receiver"]) and r["t"] - TIME_OFFSET_S > when + 1.0]
+        self.assertTrue(all(not r["delivered"] for r in late), f"the relay delivered {robot}'s packets after it failed")
+        self.assertTrue(all(r["reason"].startswith(f"{robot} has failed") for r in late), late[:3])
+        if lossy:
+            lost = [r for r in records if r["reason"].startswith("lost")]
+            self.assertTrue(lost, "packet loss on, but no delivery attempt was lost")
+            self.assertEqual(summary["lost_exchanges"], len(lost))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("bodyguards", "sim_faults_check", SimFaultsTest)
