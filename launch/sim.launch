@@ -25,7 +25,7 @@
   <arg name="inflation_radius" default="0.45" doc="platform stage: navigators' obstacle inflation [m]; 0.45 &gt; the Scout-mini's circumscribed radius (0.42), so a robot can always turn where it stands"/>
   <arg name="fail" default="" doc="robots that fail, e.g. '1@100 2@300' (ROBOT@TIME [s]): they stop and fall silent; empty: the mission's faults"/>
   <arg name="packet_loss" default="-1" doc="probability that one delivery attempt is lost, retried while in range; negative: the mission's"/>
-  <arg name="pose_noise" default="-1" doc="platform kinematic: bound of each robot's pose error on its map [m]; negative: the mission's"/>
+  <arg name="pose_noise" default="-1" doc="bound of each robot's pose error on its map [m] (stage: its odometry drifts); negative: the mission's"/>
   <arg name="stage" value="$(eval arg('platform') == 'stage')"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -54,6 +54,7 @@
       <param name="rate" value="$(arg rate)"/>
       <param name="range_noise" value="$(arg range_noise)"/>
       <param name="seed" value="$(arg seed)"/>
+      <param name="pose_noise" value="$(arg pose_noise)" type="double"/>
     </node>
     <include file="$(find bodyguards)/launch/platform_nav.launch" if="$(eval int(arg('robots')) >= 1)">
       <arg name="name" value="robot_0"/> <arg name="resolution" value="$(arg resolution)"/>

@@ -17,7 +17,8 @@ It is also the fault injector of the simulated world (the mission's ``faults:``,
 a robot that fails stops where it is (on the kinematic platform here, on the Stage-style one
 stage_sim stops it), its ``move_base`` goals are aborted, and ``/mission/failed_robots``
 (latched) tells stage_sim and the comm relay, which carries nothing from or to it from then on.
-Pose and range noise act on the kinematic platform's sensing, as in the embedded simulator.
+Pose and range noise act on the kinematic platform's sensing, as in the embedded simulator
+(on the Stage-style one stage_sim's ``~pose_noise`` drifts each robot's odometry instead).
 """
 
 from __future__ import annotations
@@ -177,9 +178,11 @@ class SimNode:
                              for n in self.names}
         self.pub_operator = rospy.Publisher("/operator/pose", PoseStamped, queue_size=2)
         self.pub_failed = rospy.Publisher("/mission/failed_robots", FailedRobots, **latched)
-        if self.stage and (faults.pose_noise > 0 or faults.range_noise > 0):
-            rospy.logwarn("sim_node: pose_noise and range_noise act on the kinematic platform only; "
-                          "platform:=stage maps from exact odometry and full-range scans")
+        if self.stage and faults.range_noise > 0:
+            rospy.logwarn("sim_node: range_noise acts on the kinematic platform only; on platform:=stage "
+                          "stage_sim's ~range_noise is the laser's noise")
+        if self.stage and faults.pose_noise > 0:
+            rospy.loginfo("sim_node: on platform:=stage, stage_sim's ~pose_noise drifts the robots' odometry")
         self.pub_clock = self.pub_maps = self.pub_odom = None
         self.servers: List[actionlib.SimpleActionServer] = []
         self.tracker: Optional[StageRobots] = None

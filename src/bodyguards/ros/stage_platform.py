@@ -9,6 +9,11 @@ From the outside it looks like ``stage_ros``: per robot ``robot_<i>/base_scan``
 it when its footprint would enter an obstacle. It also places each robot's map frame in
 the world frame at its start pose (the known initial poses map merging uses). README:
 "Stage-style platform".
+
+Faults: with ``~pose_noise`` each robot's odometry drifts from its true pose by the embedded
+simulator's pose-error walk (:class:`bodyguards.sim.faults.FaultModel`: driven by the distance
+driven, bounded by ``pose_noise``), so its SLAM map is built at the erroneous pose; a robot
+named on ``/mission/failed_robots`` stops for good and its laser falls silent.
 """
 
 from __future__ import annotations
@@ -36,6 +41,8 @@ from bodyguards.platform.stage_setup import RobotSpec, StageSetup, load_setup
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.platform_util import transform_msg
+from bodyguards.sim.faults import FaultModel
+from bodyguards.world.faults import FaultSpec
 
 TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": simulated time starts here, as sim_node's
 
@@ -62,6 +69,7 @@ class StageParams:
     world_frame: str
     publish_map_frames: bool
     cmd_timeout: float
+    pose_noise: float
 
 
 def read_params() -> StageParams:
@@ -94,6 +102,7 @@ def read_params() -> StageParams:
         world_frame=params.get("world_frame", "world", str),
         publish_map_frames=params.get("publish_map_frames", True, bool),
         cmd_timeout=params.get("cmd_timeout", 0.5, float, minimum=0.0),
+        pose_noise=params.get("pose_noise", -1.0, float),
     )
 
 
@@ -127,6 +136,15 @@ def build_setup(p: StageParams) -> StageSetup:
     return setup
 
 
+def mission_pose_noise(source: Path) -> float:
+    """A mission YAML's ``faults: pose_noise`` [m] (0 for a Stage ``.world``)."""
+    if source.suffix.lower() not in (".yaml", ".yml"):
+        return 0.0
+    from bodyguards.world.mission import load_mission
+
+    return load_mission(source).faults.pose_noise
+
+
 def _odometry(frame: str, child: str, pose, state: DriveState, stamp: rospy.Time) -> Odometry:
     msg = Odometry()
     msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, frame, child
@@ -148,16 +166,17 @@ class _Robot:
         self.cmd = (0.0, 0.0)
         self.cmd_t = -math.inf
         self.stalls = 0
+        self.pose_error = (0.0, 0.0)  # [m, world] of its odometry (pose noise)
         self.pub_scan = rospy.Publisher(f"{spec.name}/base_scan", LaserScan, queue_size=2)
         self.pub_odom = rospy.Publisher(f"{spec.name}/odom", Odometry, queue_size=2)
         self.pub_truth = rospy.Publisher(f"{spec.name}/base_pose_ground_truth", Odometry, queue_size=2)
 
     def odom_pose(self):
-        """The pose in the robot's odom frame (its start pose is the origin)."""
+        """The pose in the robot's odom frame (its start pose is the origin), as its odometry has it."""
         sx, sy, syaw = self.spec.start
         s = self.base.state
         c, n = math.cos(syaw), math.sin(syaw)
-        dx, dy = s.x - sx, s.y - sy
+        dx, dy = s.x + self.pose_error[0] - sx, s.y + self.pose_error[1] - sy
         return (c * dx + n * dy, -n * dx + c * dy, math.atan2(math.sin(s.yaw - syaw), math.cos(s.yaw - syaw)))
 
 
@@ -170,6 +189,8 @@ class StagePlatform:
         self.t = TIME_OFFSET_S
         self.lock = threading.Lock()
         self.robots: List[_Robot] = [_Robot(spec, setup.truth, p.seed + i) for i, spec in enumerate(setup.robots)]
+        pose_noise = p.pose_noise if p.pose_noise >= 0 else mission_pose_noise(setup.source)
+        self.faults = FaultModel(FaultSpec(pose_noise=pose_noise), p.seed)
         self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4) if p.publish_clock else None
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
@@ -179,9 +200,10 @@ class StagePlatform:
                                             queue_size=4).resolved_name for i, robot in enumerate(self.robots)]
         self._publish_clock()
         self._publish_static()
-        rospy.loginfo("stage_sim: %s, %d robots, grid %d x %d at %g m, step %g s, %.3g x real time",
+        rospy.loginfo("stage_sim: %s, %d robots, grid %d x %d at %g m, step %g s, %.3g x real time%s",
                       setup.source.name, len(self.robots), setup.truth.width, setup.truth.height,
-                      setup.truth.resolution, setup.interval, p.rate)
+                      setup.truth.resolution, setup.interval, p.rate,
+                      f", odometry drift within {pose_noise:g} m" if pose_noise > 0 else "")
 
     def stamp(self) -> rospy.Time:
         """The stamp of what is published now (simulated time, or wall time without a clock)."""
@@ -226,10 +248,12 @@ class StagePlatform:
         dt = self.setup.interval
         with self.lock:
             self.t += dt
-            for robot in self.robots:
+            for i, robot in enumerate(self.robots):
                 fresh = self.p.cmd_timeout <= 0 or self.t - robot.cmd_t <= self.p.cmd_timeout + 1e-9
                 v, w = robot.cmd if fresh and robot.name not in self.failed else (0.0, 0.0)
+                before = robot.base.state
                 state = robot.base.step(v, w, dt)
+                robot.pose_error = self.faults.pose_error(i, math.hypot(state.x - before.x, state.y - before.y))
                 if state.stalled:
                     robot.stalls += 1
                     rospy.logwarn_throttle(5.0, "%s: stalled against an obstacle at (%.2f, %.2f)", robot.name,
