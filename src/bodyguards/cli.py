@@ -6,15 +6,9 @@ import argparse
 import sys
 
 from bodyguards import __version__
+from bodyguards.bench import options
 
 TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "ttc", "nprz")  # the methods of Table I
-
-
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-    return value
 
 
 def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
@@ -30,29 +24,6 @@ def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
     return tuple(grids)
 
 
-def _failure(text: str):
-    from bodyguards.world.faults import parse_failure
-
-    try:
-        return parse_failure(text)
-    except ValueError as err:
-        raise argparse.ArgumentTypeError(str(err)) from None
-
-
-def _probability(text: str) -> float:
-    value = float(text)
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
-    return value
-
-
-def _metres(text: str) -> float:
-    value = float(text)
-    if not (value >= 0.0 and value != float("inf")):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 [m], got {text}")
-    return value
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The ``bodyguards`` argument parser."""
     parser = argparse.ArgumentParser(prog="bodyguards", description=__doc__)
@@ -63,27 +34,28 @@ def build_parser() -> argparse.ArgumentParser:
     suites = bench.add_subparsers(dest="suite", required=True)
     core = suites.add_parser("core", help="grid core against pyastar2d, scikit-image and OpenCV")
     core.add_argument("--json", action="store_true", help="print records as JSON")
-    core.add_argument("--repeats", type=_positive_int, default=50, help="timed calls per figure")
+    core.add_argument("--repeats", type=options.positive_int, default=50, help="timed calls per figure")
     core.add_argument("--seed", type=int, default=0, help="seed of the synthetic grids")
     core.add_argument("--grids", type=_grid_list, default=None,
                       help="comma-separated WIDTHxHEIGHT list (default 250x250,325x285,500x500)")
     sim = suites.add_parser("sim", help="simulator speed: simulated seconds per wall second")
     sim.add_argument("--mission", default=None, help="mission YAML (default worlds/office.yaml)")
-    sim.add_argument("--robots", type=_positive_int, default=3)
+    sim.add_argument("--robots", type=options.positive_int, default=3)
     sim.add_argument("--seed", type=int, default=0)
     sim.add_argument("--sim-time", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
     sim.add_argument("--json", action="store_true")
 
     _add_experiments(suites)
 
-    from bodyguards.bench import safety_bench
+    from bodyguards.bench import faults_bench, safety_bench
 
     safety_bench.add_parser(suites)
+    faults_bench.add_parser(suites)
 
     run = commands.add_parser("run", help="run one mission in the embedded simulator")
     run.add_argument("mission", help="mission YAML file, or generated:SEED for the safety bench's world of SEED")
     run.add_argument("--method", default="bodyguards", choices=sorted(_methods()))
-    run.add_argument("--robots", type=_positive_int, default=None, help="overrides the mission's count")
+    run.add_argument("--robots", type=options.positive_int, default=None, help="overrides the mission's count")
     run.add_argument("--seed", type=int, default=0)
     run.add_argument("--out", default="results", help="output folder (summary.json)")
     run.add_argument("--comm-range", type=float, default=None, help="[m], inf for full communication")
@@ -95,13 +67,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")
     faults = run.add_argument_group("faults (replace the mission's faults: keys)")
-    faults.add_argument("--fail", action="append", type=_failure, default=None, metavar="ROBOT@TIME",
+    faults.add_argument("--fail", action="append", type=options.failure, default=None, metavar="ROBOT@TIME",
                         help="robot ROBOT stops and falls silent at TIME [s] (repeatable)")
-    faults.add_argument("--packet-loss", type=_probability, default=None, metavar="P",
+    faults.add_argument("--packet-loss", type=options.probability, default=None, metavar="P",
                         help="each exchange attempt is lost with probability P (retried while in range)")
-    faults.add_argument("--pose-noise", type=_metres, default=None, metavar="M",
+    faults.add_argument("--pose-noise", type=options.metres, default=None, metavar="M",
                         help="robots' pose error on their local maps, within M [m]")
-    faults.add_argument("--range-noise", type=_metres, default=None, metavar="M",
+    faults.add_argument("--range-noise", type=options.metres, default=None, metavar="M",
                         help="each scan's sensing range is off by up to M [m]")
 
     check = commands.add_parser("check", help="load and validate a mission; print what it holds")
@@ -110,8 +82,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _add_experiments(suites) -> None:
-    from bodyguards.bench import options
-
     table1 = suites.add_parser("table1", help="the paper's Table I: methods x worlds x team sizes x seeds")
     table1.add_argument("--methods", type=options.comma_list, default=list(TABLE1_METHODS),
                         help=f"comma-separated method names (default {','.join(TABLE1_METHODS)})")
@@ -127,7 +97,7 @@ def _add_experiments(suites) -> None:
                       help="swept values (default 0.1,0.2,...,1.0 or 1,2,5,10,20,50,100,200 [m])")
     sens.add_argument("--world", default="office", help="world name in worlds/ or mission YAML (default office)")
     sens.add_argument("--method", default="bodyguards")
-    sens.add_argument("--robots", type=_positive_int, default=1, help="team size (default 1)")
+    sens.add_argument("--robots", type=options.positive_int, default=1, help="team size (default 1)")
     options.add_sweep_arguments(sens, seeds=3, out="results/sensitivity")
 
 
@@ -156,6 +126,10 @@ def main(argv: list[str] | None = None) -> int:
         from bodyguards.bench import safety_bench
 
         return safety_bench.main(args)
+    if args.command == "bench" and args.suite == "faults":
+        from bodyguards.bench import faults_bench
+
+        return faults_bench.main(args)
     if args.command == "bench" and args.suite == "sensitivity":
         from bodyguards.bench import sensitivity
 

@@ -39,14 +39,43 @@ def positive_float_list(text: str) -> List[float]:
     return list(dict.fromkeys(values))
 
 
+def positive_int(text: str) -> int:
+    """An integer >= 1."""
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def failure(text: str):
+    """``ROBOT@TIME`` (``--fail``) as a :class:`~bodyguards.world.faults.RobotFailure`."""
+    from bodyguards.world.faults import parse_failure
+
+    try:
+        return parse_failure(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def probability(text: str) -> float:
+    """A number in [0, 1]."""
+    value = float(text)
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
+    return value
+
+
+def metres(text: str) -> float:
+    """A finite number of metres >= 0."""
+    value = float(text)
+    if not (value >= 0.0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 [m], got {text}")
+    return value
+
+
 def add_sweep_arguments(parser: argparse.ArgumentParser, seeds: int, out: str) -> None:
     """``--seeds --workers --scheduler --out``, as every sweep takes them."""
-    def positive(text: str) -> int:
-        value = int(text)
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-        return value
-
+    positive = positive_int
     parser.add_argument("--seeds", type=positive, default=seeds, help=f"seeds 0..N-1 per setting (default {seeds})")
     parser.add_argument("--workers", type=positive, default=None, help="local processes (default: all cores)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",

@@ -24,6 +24,9 @@ TIMING_STATS = ("p50", "p95", "calls")
 # Mission fields a sweep may override (see bodyguards.world.mission.Mission).
 OVERRIDABLE = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "detection_range", "comm_range",
                "replan_period", "time_limit")
+# Faults a sweep may inject in place of the mission's (bodyguards.world.faults): values >= 0;
+# ``fail_robot`` (an index) and ``fail_time`` [s] go together and make one robot fail.
+FAULT_OVERRIDES = ("packet_loss", "pose_noise", "range_noise", "fail_robot", "fail_time")
 
 RunKey = Tuple[str, str, int, int, str]
 
@@ -88,7 +91,8 @@ def run_task(world: str, method: str, robots: int, seed: int,
         method: a name in :data:`bodyguards.sim.command.METHODS`.
         robots: team size.
         seed: jitter seed of adversaries and robot starts.
-        overrides: mission fields to replace (``robot_speed``, ``operator_speed``, ``comm_range``, ...).
+        overrides: mission fields to replace (``robot_speed``, ``operator_speed``, ``comm_range``, ...),
+            and faults to inject in place of the mission's (:data:`FAULT_OVERRIDES`).
 
     Returns:
         The run's row: key columns, ``success``, then every ``summary.json`` field, flattened.
@@ -99,24 +103,47 @@ def run_task(world: str, method: str, robots: int, seed: int,
     from bodyguards.sim.metrics import summary
     from bodyguards.sim.runner import build_simulation
 
-    overrides = dict(overrides or {})
+    given = dict(overrides or {})
+    overrides = {k: v for k, v in given.items() if k not in FAULT_OVERRIDES}
+    faults = {k: float(v) for k, v in given.items() if k in FAULT_OVERRIDES}
     unknown = sorted(set(overrides) - set(OVERRIDABLE))
     if unknown:
-        raise ValueError(f"cannot override {', '.join(unknown)} (allowed: {', '.join(OVERRIDABLE)})")
+        raise ValueError(f"cannot override {', '.join(unknown)} (allowed: {', '.join(OVERRIDABLE + FAULT_OVERRIDES)})")
     bad = sorted(k for k, v in overrides.items() if not float(v) > 0)
     if bad:
         raise ValueError(f"overrides must be > 0: {', '.join(f'{k}={overrides[k]}' for k in bad)}")
     mission = _mission(str(world_path(world)))
     if overrides:
         mission = dataclasses.replace(mission, **{k: float(v) for k, v in overrides.items()})
-    sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots)
+    sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots,
+                           faults=fault_spec(mission.faults, faults) if faults else None)
     t0 = time.perf_counter()
     sim.run()
     result = summary(sim, time.perf_counter() - t0)
-    row: Dict[str, Any] = dict(zip(KEY_COLUMNS, run_key(world, method, robots, seed, overrides)))
+    row: Dict[str, Any] = dict(zip(KEY_COLUMNS, run_key(world, method, robots, seed, given)))
     row["success"] = int(is_success(result))
     row.update(flatten_summary(result))
     return row
+
+
+def fault_spec(mission_faults, faults: Mapping[str, float]):
+    """The mission's :class:`~bodyguards.world.faults.FaultSpec` with fault overrides in place.
+
+    Raises:
+        ValueError: ``fail_robot`` without ``fail_time`` (or the reverse), or a value out of range.
+    """
+    from bodyguards.world.faults import RobotFailure, with_overrides
+
+    if ("fail_robot" in faults) != ("fail_time" in faults):
+        raise ValueError("fail_robot and fail_time: give both or neither")
+    failures = None
+    if "fail_robot" in faults:
+        robot = faults["fail_robot"]
+        if robot != int(robot):
+            raise ValueError(f"fail_robot: expected a robot index, got {robot:g}")
+        failures = (RobotFailure(int(robot), faults["fail_time"]),)
+    return with_overrides(mission_faults, failures, faults.get("packet_loss"), faults.get("pose_noise"),
+                          faults.get("range_noise"))
 
 
 def flatten_summary(result: Mapping[str, Any]) -> Dict[str, Any]:

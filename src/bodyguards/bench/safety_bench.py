@@ -176,12 +176,7 @@ def format_tally(stats: Mapping[str, Mapping[str, Any]], rows: Sequence[Mapping[
 def add_parser(suites) -> argparse.ArgumentParser:
     """Adds ``bench safety`` to the ``bench`` sub-commands."""
     from bodyguards.bench.options import comma_list
-
-    def positive(text: str) -> int:
-        value = int(text)
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-        return value
+    from bodyguards.bench.options import positive_int as positive
 
     p = suites.add_parser("safety", help="the safety invariant over N generated missions (offices and caves)")
     p.add_argument("--missions", type=positive, default=100, help="missions to run per method (default 100)")
