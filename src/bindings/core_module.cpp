@@ -328,13 +328,14 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("safe_map", [zoneConfig](const PyGrid& g, const py::handle& cells, const py::handle& ranges,
                                  double risk_range, double sample_step, bool ignore_border,
-                                 int min_cluster_size) {
+                                 int min_cluster_size, const py::object& sight) {
     const std::vector<AdversaryCell> adv = adversariesArg(cells, ranges);
     const RiskZoneConfig cfg = zoneConfig(risk_range, sample_step, ignore_border, min_cluster_size);
+    const PyGrid* sight_grid = sight.is_none() ? nullptr : &sight.cast<const PyGrid&>();
     SafeMap sm;
     {
       py::gil_scoped_release release;
-      sm = computeSafeMap(g.view, adv, cfg);
+      sm = computeSafeMap(g.view, adv, cfg, UpdateSafeConfig{}, sight_grid ? &sight_grid->view : nullptr);
     }
     py::array safe = adopt(std::move(sm.grid), {g.view.height(), g.view.width()},
                            py::dtype::of<std::int8_t>());
@@ -342,7 +343,8 @@ PYBIND11_MODULE(_core, m) {
                           adoptMask(std::move(sm.risk), g.view), safe);
   }, py::arg("grid"), py::arg("adversary_cells"), py::arg("risk_ranges"),
      py::arg("risk_range") = 3.0, py::arg("sample_step") = 0.4, py::arg("ignore_border") = true,
-     py::arg("min_cluster_size") = 1, "(zones, risk, safe_grid) of eq:map-update.");
+     py::arg("min_cluster_size") = 1, py::arg("sight") = py::none(),
+     "(zones, risk, safe_grid) of eq:map-update; risk regions by sight on `sight` if given.");
 
   m.def("simplify_path", [](const PyGrid& g, const py::handle& cells_obj, Traversal t,
                             int shortcut_attempts, std::uint32_t seed, const py::object& blocked) {

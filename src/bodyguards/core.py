@@ -343,11 +343,18 @@ def safe_map(
     sample_step: float = 0.4,
     ignore_border: bool = True,
     min_cluster_size: int = 1,
+    sight: GridMap | None = None,
 ) -> SafeMap:
-    """``Z_h``, ``D_h`` and the safe map of ``eq:map-update`` in one call."""
+    """``Z_h``, ``D_h`` and the safe map of ``eq:map-update`` in one call.
+
+    ``sight``: the map whose obstacles block the adversaries' sight for ``D_h`` (default
+    ``grid``), on the same cells: a map with small unknown pockets filled as obstacles to walk
+    passes the unfilled one, since an adversary sees through a pocket that may be free.
+    """
     cells, ranges = _adversary_arrays(grid, adversaries)
     zones, risk, safe = _core.safe_map(
-        grid._grid, cells, ranges, float(risk_range), float(sample_step), bool(ignore_border), int(min_cluster_size)
+        grid._grid, cells, ranges, float(risk_range), float(sample_step), bool(ignore_border), int(min_cluster_size),
+        None if sight is None else sight._grid,
     )
     return SafeMap(zones, risk, grid.with_data(safe))
 

@@ -101,10 +101,15 @@ std::vector<std::int8_t> updateSafe(const GridView& grid, MaskView zones, MaskVi
 
 SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& adversaries,
                        const RiskZoneConfig& zone_config,
-                       const UpdateSafeConfig& update_config) {
+                       const UpdateSafeConfig& update_config, const GridView* sight) {
+  if (sight != nullptr && (sight->width() != grid.width() || sight->height() != grid.height())) {
+    throw CoreError("sight: " + std::to_string(sight->width()) + " x " + std::to_string(sight->height()) +
+                    " cells, the grid has " + std::to_string(grid.width()) + " x " +
+                    std::to_string(grid.height()));
+  }
   SafeMap m;
   m.zones = potentialRiskZones(grid, zone_config);
-  m.risk = riskRegions(grid, adversaries);
+  m.risk = riskRegions(sight != nullptr ? *sight : grid, adversaries);
   m.grid = updateSafe(grid, MaskView{m.zones.data()}, MaskView{m.risk.data()}, update_config);
   return m;
 }

@@ -166,7 +166,7 @@ void GridPlanner::update() {
     zc.min_cluster_size = params_.min_cluster_size;
     UpdateSafeConfig uc;
     uc.unsafe_value = static_cast<std::int8_t>(params_.unsafe_value);
-    l.safe = computeSafeMap(grid, adversaries, zc, uc);
+    l.safe = computeSafeMap(grid, adversaries, zc, uc, &raw);  // sight through filled pockets
   } catch (const std::invalid_argument& e) {
     // Validated above, so this is a core limit the message check does not know about.
     ROS_ERROR("%s: map not processed: %s", map_sub_.getTopic().c_str(), e.what());

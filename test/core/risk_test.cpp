@@ -115,6 +115,35 @@ TEST(SafeMap, ComputesZonesRiskAndTheSafeGridTogether) {
   EXPECT_EQ(sm.grid[g.view().index(5, 1)], kFree);
 }
 
+TEST(SafeMap, RiskRegionsAreJudgedBySightOnTheSightMap) {
+  // A pocket filled as an obstacle to walk (row 1, x = 3 on the working map) stands between
+  // the adversary at (5, 1) and the cell (1, 1); on the map as seen the pocket is unknown,
+  // which an adversary sees through.
+  const AsciiGrid seen({
+      "#######",
+      "#..?..#",
+      "#######",
+  });
+  const AsciiGrid filled({
+      "#######",
+      "#..#..#",
+      "#######",
+  });
+  RiskZoneConfig cfg;
+  cfg.risk_range = 5.0;
+  cfg.ignore_border = false;
+  const std::vector<AdversaryCell> adversary{{{5, 1}, 5.0}};
+  const int behind = filled.view().index(1, 1);
+  EXPECT_FALSE(computeSafeMap(filled.view(), adversary, cfg).risk[behind]);
+  const GridView sight = seen.view();
+  const SafeMap sm = computeSafeMap(filled.view(), adversary, cfg, {}, &sight);
+  EXPECT_TRUE(sm.risk[behind]);
+  EXPECT_EQ(sm.grid[behind], kOccupied);
+  const AsciiGrid other({"###", "#.#", "###"});
+  const GridView wrong = other.view();
+  EXPECT_THROW(computeSafeMap(filled.view(), adversary, cfg, {}, &wrong), CoreError);
+}
+
 TEST(PotentialRiskZones, SmallFrontierClustersCanBeIgnored) {
   // One unseen wall cell at (3, 1) leaves a frontier cluster of three cells in row 2.
   const AsciiGrid g({

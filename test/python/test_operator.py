@@ -61,3 +61,26 @@ def test_operator_waits_when_nothing_safe_is_left():
 def test_bad_parameters_are_named(field):
     with pytest.raises(ValueError, match=field):
         OperatorParams(**{field: -1})
+
+
+def test_an_adversary_sees_through_an_unknown_pocket_the_operator_fills_to_walk():
+    """bench safety's generated mission 170: a filled pocket hid part of a known adversary's disc."""
+    view = ascii_grid([
+        "#########",
+        "#...?...#",
+        "#########",
+    ], resolution=0.2)
+    adversary = core.Adversary((1.5, 0.3), 1.2)  # cell (7, 1); the pocket is cell (4, 1)
+    safe = safe_operator_map(view, [adversary], OperatorParams(risk_range=1.2, hole_area=0.1))
+    assert safe.grid.data[1, 4] == core.OCCUPIED  # filled: never walked through
+    assert safe.risk[1, 2] and safe.grid.data[1, 2] == core.OCCUPIED  # seen through it: unsafe
+    blind = OperatorParams(risk_range=1.2, hole_area=0.1, potential_zones=False)
+    assert safe_operator_map(view, [adversary], blind).risk[1, 2]  # the N-PRZ operator too
+
+
+def test_bench_safety_mission_170_is_safe_now():
+    from bodyguards.bench.safety_bench import mission_world, safety_task
+    from bodyguards.world.generate_mission import team_size
+
+    row = safety_task(mission_world(170), "bodyguards", team_size(170), 170)
+    assert row["status"] == "reached" and row["safety_violations"] == 0

@@ -62,8 +62,13 @@ struct SafeMap {
 };
 
 /// @brief Z_h, D_h and UpdateSafe of @p grid in one call.
+/// @param sight the map whose obstacles block the adversaries' sight for D_h, on the same
+///   cells as @p grid (nullptr: @p grid itself). A map whose small unknown pockets were filled
+///   as obstacles to walk gives them here unfilled: a pocket may be free, and an adversary sees
+///   through it.
 SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& adversaries,
                        const RiskZoneConfig& zone_config = {},
-                       const UpdateSafeConfig& update_config = {});
+                       const UpdateSafeConfig& update_config = {},
+                       const GridView* sight = nullptr);
 
 }  // namespace bodyguards

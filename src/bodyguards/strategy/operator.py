@@ -70,14 +70,18 @@ def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
                       params: OperatorParams = OperatorParams()) -> core.SafeMap:
     """``eq:map-update``: the safe map of the operator's view (holes filled first).
 
-    With ``params.potential_zones`` off, ``Z_h`` is empty and only known risk regions are unsafe.
+    Small unknown pockets are filled as obstacles to walk and to give no frontier, but the known
+    risk regions are judged by sight on ``view`` itself: a pocket may well be free, and an
+    adversary sees through it (found by ``bench safety``: a filled 2-cell pocket hid part of a
+    known adversary's disc). With ``params.potential_zones`` off, ``Z_h`` is empty and only
+    known risk regions are unsafe.
     """
     grid = fill_unknown_holes(view, params.hole_area)
     if not params.potential_zones:
-        risk = core.risk_regions(grid, adversaries) if adversaries else np.zeros(grid.shape, bool)
+        risk = core.risk_regions(view, adversaries) if adversaries else np.zeros(grid.shape, bool)
         return core.SafeMap(np.zeros(grid.shape, bool), risk, core.update_safe(grid, risk=risk))
     return core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
-                         min_cluster_size=params.min_cluster_size)
+                         min_cluster_size=params.min_cluster_size, sight=view)
 
 
 def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int
