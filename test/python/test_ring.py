@@ -1,8 +1,9 @@
-"""Ring meetings: topology, eq:meeting-point and the tailing plans of eq:tailing-plan."""
+"""Ring meetings: topology (closing around gone robots), eq:meeting-point and the tailing plans of eq:tailing-plan."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -10,6 +11,7 @@ from bodyguards.strategy.ring import is_predecessor, meeting_point, plan_ring_me
 from conftest import ascii_grid
 
 HALL = ascii_grid(["#" * 22, "#" + "." * 20 + "#", "#" * 22])
+WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 
 
 @pytest.mark.parametrize(
@@ -25,6 +27,33 @@ def test_predecessor_order_and_bad_index():
     assert is_predecessor(0, 1, 2) and not is_predecessor(1, 0, 2)
     with pytest.raises(ValueError, match="index"):
         ring_neighbours(3, 3)
+
+
+@pytest.mark.parametrize(
+    ("index", "robots", "gone", "expected"),
+    [(0, 4, {1}, (2, 3)), (2, 4, {1}, (0, 3)), (3, 4, {1}, (0, 2)), (1, 4, {1}, (0, 2)),  # never gone itself
+     (0, 5, {1, 2}, (3, 4)), (3, 5, {1, 2}, (0, 4)), (4, 5, {2}, (0, 3)), (1, 5, {0, 4}, (2, 3)),
+     (0, 4, {1, 2}, (3,)), (3, 5, {0, 1, 2}, (4,)), (0, 4, {1, 2, 3}, ())],
+)
+def test_the_ring_closes_around_gone_robots(index, robots, gone, expected):
+    assert ring_neighbours(index, robots, gone) == expected
+
+
+def test_predecessor_in_a_ring_without_gone_robots():
+    assert is_predecessor(0, 2, 4, {1}) and not is_predecessor(2, 0, 4, {1}) and is_predecessor(3, 0, 4, {1})
+    assert is_predecessor(0, 3, 5, {1, 2}) and is_predecessor(4, 0, 5, {1, 2}) and not is_predecessor(3, 0, 5, {1, 2})
+    assert is_predecessor(0, 1, 4, {1}) and is_predecessor(1, 2, 4, {1})  # i and j themselves stay in the ring
+    # Two left: the lower index comes first, as for a team of two.
+    assert is_predecessor(0, 3, 4, {1, 2}) and not is_predecessor(3, 0, 4, {1, 2})
+    assert is_predecessor(1, 4, 5, {0, 2, 3}) and not is_predecessor(4, 1, 5, {0, 2, 3})
+    # Without gone robots: the fixed ring i -> i + 1.
+    for robots in range(2, 7):
+        for i in range(robots):
+            for j in range(robots):
+                expected = i < j if robots == 2 else (i + 1) % robots == j
+                assert is_predecessor(i, j, robots) == is_predecessor(i, j, robots, ()) == expected
+    with pytest.raises(ValueError, match="robots 0 and 4"):
+        is_predecessor(0, 4, 4)
 
 
 def test_meeting_point_is_where_the_later_arrival_is_earliest():
@@ -57,15 +86,15 @@ def test_unreachable_frontier_gives_no_plan_and_speed_is_checked():
         plan_ring_meeting(0.0, HALL, (1.5, 1.5), (1.5, 1.5), (2.5, 1.5), (3.5, 1.5), 0.0)
 
 
-def _view(position, appointments):
+def _view(position, appointments, index=0, robots=2):
     from bodyguards.sim.knowledge import Knowledge
     from bodyguards.sim.strategy_api import AgentView, MissionParams
 
     params = MissionParams(goal=(20.5, 1.5), robot_speed=1.0, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                           detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=2)
+                           detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=robots)
     knowledge = Knowledge.unknown_like(HALL)
     knowledge.grid.data[:] = HALL.data
-    return AgentView("robot_0", 0, position, knowledge, params, appointments=dict(appointments))
+    return AgentView(f"robot_{index}", index, position, knowledge, params, appointments=dict(appointments))
 
 
 def test_appointments_are_kept_in_time_and_given_up_after_the_timeout():
@@ -86,10 +115,10 @@ def test_appointments_are_kept_in_time_and_given_up_after_the_timeout():
     assert at_point.appointments == {}
 
 
-def _peer_news(t, appointments):
+def _peer_news(t, appointments, position=(12.5, 1.5)):
     from bodyguards.sim.strategy_api import PeerNews, Plan
 
-    return PeerNews(t, (12.5, 1.5), Plan(), dict(appointments))
+    return PeerNews(t, position, Plan(), dict(appointments))
 
 
 def test_successor_takes_on_the_meeting_time_its_predecessor_postponed():
@@ -124,3 +153,100 @@ def test_a_return_keeps_the_next_appointment_or_the_predecessor_postpones_it():
     # ... which moves the meeting to when the robot can be there (eq:return-event).
     assert planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone="robot_1")
     assert robot.appointments["robot_1"] == ((12.5, 1.5), pytest.approx(33.0))
+
+
+def _choose(view, start, avoid):
+    """A fixed frontier chooser: the hall's west end first, then its east end."""
+    return (18.5, 1.5) if avoid else (2.5, 1.5)
+
+
+def test_neighbours_of_a_robot_that_did_not_come_give_up_on_it_and_meet_each_other():
+    from bodyguards.strategy.ring_robot import keep_appointments, ring_gone, ring_meeting
+
+    # Four robots; robot 1 failed. Robots 0 and 2 each wait for it at their meeting point.
+    left = _view((8.5, 1.5), {"robot_1": ((8.5, 1.5), 30.0)}, index=0, robots=4)
+    right = _view((12.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)}, index=2, robots=4)
+    for robot, other in ((left, right), (right, left)):
+        robot.contacts = {other.name}
+        robot.peers[other.name] = _peer_news(45.0, other.appointments, other.position)
+        robot.peers["robot_1"] = _peer_news(20.0, {robot.name: robot.appointments["robot_1"]}, (10.5, 1.5))
+    assert keep_appointments(39.0, left, timeout=10.0).mode == "wait"  # within the timeout: still waiting
+    assert ring_gone(left) == frozenset() and ring_meeting(39.0, left, 4, _choose) is None  # 2 is no neighbour yet
+    for robot in (left, right):
+        assert keep_appointments(45.0, robot, timeout=10.0) is None     # robot 1 did not come: given up on
+        assert robot.appointments == {} and robot.memory["ring_gone"] == {"robot_1": 45.0}
+        assert ring_gone(robot) == {1}
+    assert ring_neighbours(0, 4, ring_gone(left)) == (2, 3) and ring_neighbours(2, 4, ring_gone(right)) == (0, 3)
+    # In contact, 0 and 2 now plan their meeting as neighbours (0 is 2's predecessor), the same on both sides.
+    plans = [ring_meeting(45.5, robot, 4, _choose) for robot in (left, right)]
+    assert all(plan is not None and plan.mode == "ring" for plan in plans)
+    assert left.appointments["robot_2"] == right.appointments["robot_0"]
+    assert left.memory["ring_frontier"] == (2.5, 1.5) and right.memory["ring_frontier"] == (18.5, 1.5)
+
+
+def test_fresh_news_of_a_gone_robot_brings_it_back_into_the_ring():
+    from bodyguards.strategy.ring_robot import keep_appointments, ring_gone
+
+    robot = _view((8.5, 1.5), {"robot_1": ((8.5, 1.5), 30.0)}, index=0, robots=4)
+    robot.peers["robot_1"] = _peer_news(20.0, {})
+    keep_appointments(45.0, robot, timeout=10.0)
+    robot.peers["robot_1"] = _peer_news(45.0, {})                         # not later than the mark
+    assert ring_gone(robot) == {1} and ring_neighbours(0, 4, ring_gone(robot)) == (2, 3)
+    robot.peers["robot_1"] = _peer_news(52.0, {})                         # late, not dead
+    assert ring_gone(robot) == frozenset() and robot.memory["ring_gone"] == {}
+    assert ring_neighbours(0, 4, ring_gone(robot)) == (1, 3)
+
+
+def test_an_appointment_a_peer_in_contact_holds_is_taken_on():
+    from bodyguards.strategy.ring_robot import adopt_offered
+
+    offered = ((10.5, 1.5), 70.0)
+    robot = _view((8.5, 1.5), {"robot_1": ((5.5, 1.5), 60.0)}, index=2, robots=4)
+    robot.peers["robot_0"] = _peer_news(40.0, {"robot_2": offered, "robot_3": ((1.5, 1.5), 80.0)})
+    # Not in contact, old news, or an appointment already past: nothing is taken on.
+    for t, contacts, news in ((41.0, set(), 40.0), (45.0, {"robot_0"}, 40.0), (75.0, {"robot_0"}, 74.0)):
+        robot.contacts = contacts
+        robot.peers["robot_0"] = _peer_news(news, {"robot_2": offered})
+        adopt_offered(t, robot)
+        assert "robot_0" not in robot.appointments
+    # Robot 2 has not given up on robot 1 yet, so 0 is no neighbour of its: it takes on 0's meeting all the same.
+    robot.contacts = {"robot_0", "operator"}
+    robot.peers["robot_0"] = _peer_news(40.0, {"robot_2": offered, "robot_3": ((1.5, 1.5), 80.0)})
+    adopt_offered(41.0, robot)
+    assert robot.appointments == {"robot_1": ((5.5, 1.5), 60.0), "robot_0": offered}
+    # Two different appointments: both sides keep the later one, so neither side switches back.
+    robot.peers["robot_0"] = _peer_news(42.0, {"robot_2": ((3.5, 1.5), 65.0)})
+    adopt_offered(43.0, robot)
+    assert robot.appointments["robot_0"] == offered
+    other = _view((10.5, 1.5), {"robot_2": ((3.5, 1.5), 65.0)}, index=0, robots=4)
+    other.contacts = {"robot_2"}
+    other.peers["robot_2"] = _peer_news(42.0, dict(robot.appointments, robot_0=offered))
+    adopt_offered(43.0, other)
+    assert other.appointments["robot_2"] == robot.appointments["robot_0"] == offered
+
+
+def test_a_four_robot_ring_closes_around_a_robot_that_fails():
+    from bodyguards.sim.command import METHODS
+    from bodyguards.sim.runner import build_simulation
+    from bodyguards.strategy.robot import RobotParams
+    from bodyguards.world import load_mission
+    from bodyguards.world.faults import FaultSpec, RobotFailure
+
+    failure, timeout = 20.0, RobotParams().meeting_timeout
+    sim = build_simulation(load_mission(WORLDS / "tiny_rooms.yaml"), METHODS["bodyguards-ring"](), seed=0, robots=4,
+                           faults=FaultSpec(failures=(RobotFailure(1, failure),)))
+    gone_at = {}    # survivor -> when it first marked robot_1 gone
+    closed_at = {}  # survivor -> when it first held an appointment with the other side of the gap
+
+    def record(s):
+        for me, other in (("robot_0", "robot_2"), ("robot_2", "robot_0")):
+            view = s.robots[int(me[-1])].view
+            if "robot_1" in view.memory.get("ring_gone", {}):
+                gone_at.setdefault(me, s.t)
+            if other in view.appointments:
+                closed_at.setdefault(me, s.t)
+    sim.listeners.append(record)
+    assert sim.run() == "reached" and sim.safety.report.violations == 0
+    assert set(gone_at) == {"robot_0", "robot_2"} and min(gone_at.values()) >= failure + timeout
+    # With a fixed ring 0 and 2 are never neighbours; here they plan meetings with each other.
+    assert set(closed_at) == {"robot_0", "robot_2"} and min(closed_at.values()) > failure

@@ -1,37 +1,57 @@
 """Ring meetings between robots (``subsubsec:ring``, ``eq:meeting-point``, ``eq:tailing-plan``).
 
-Robots keep a fixed ring: robot ``i`` meets only its predecessor and its successor. When two
-of them meet they plan, from their merged map, one frontier each and their next meeting: a
-point on the path between the two frontiers where the later of the two arrivals is earliest.
-The functions here are pure: the same knowledge gives both robots the same meeting plan.
+Robots keep a ring in index order: robot ``i`` meets only its predecessor and its successor.
+A robot ``k`` that a neighbour has given up on (``gone``) leaves that neighbour's ring, which
+closes around it: ``k - 1`` and ``k + 1`` become each other's neighbours. When two of them meet they
+plan, from their merged map, one frontier each and their next meeting: a point on the path
+between the two frontiers where the later of the two arrivals is earliest. The functions here
+are pure: the same knowledge gives both robots the same meeting plan.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, Optional, Sequence, Tuple
+from typing import Callable, Collection, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from bodyguards import core
 
 
-def ring_neighbours(index: int, robots: int) -> Tuple[int, ...]:
-    """The robots that ``index`` meets: predecessor and successor (one peer for two robots)."""
+def _ring(robots: int, gone: Collection[int], keep: Sequence[int]) -> List[int]:
+    """The robots of the ring in index order: all but ``gone``, and ``keep`` in any case."""
+    return [k for k in range(robots) if k not in gone or k in keep]
+
+
+def ring_neighbours(index: int, robots: int, gone: Collection[int] = ()) -> Tuple[int, ...]:
+    """The robots that ``index`` meets: predecessor and successor (one peer with two in the ring).
+
+    Args:
+        index: the robot.
+        robots: robots in the team.
+        gone: robots left out of the ring (``index`` itself never is).
+    """
     if not 0 <= index < robots:
         raise ValueError(f"index: {index} is not a robot of {robots}")
-    if robots < 2:
+    ring = _ring(robots, gone, (index,))
+    if len(ring) < 2:
         return ()
-    peers = {(index - 1) % robots, (index + 1) % robots}
-    return tuple(sorted(peers))
+    k = ring.index(index)
+    return tuple(sorted({ring[k - 1], ring[(k + 1) % len(ring)]}))
 
 
-def is_predecessor(i: int, j: int, robots: int) -> bool:
-    """True when ``i`` comes right before ``j`` in the ring (for two robots: the lower index)."""
-    if robots == 2:
+def is_predecessor(i: int, j: int, robots: int, gone: Collection[int] = ()) -> bool:
+    """True when ``i`` comes right before ``j`` in the ring without ``gone`` (``i`` and ``j`` stay in it).
+
+    With two robots in the ring the lower index is the predecessor.
+    """
+    ring = _ring(robots, gone, (i, j))
+    if i not in ring or j not in ring:
+        raise ValueError(f"robots {i} and {j}: not both robots of {robots}")
+    if len(ring) == 2:
         return i < j
-    return (i + 1) % robots == j
+    return ring[(ring.index(i) + 1) % len(ring)] == j
 
 
 @dataclass(frozen=True)

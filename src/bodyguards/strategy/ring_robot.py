@@ -6,23 +6,43 @@ each by ``eq:next-frontier`` (robot ``i`` first, from the place of its other app
 then ``j`` avoiding ``i``'s), and the meeting point of ``eq:meeting-point`` on the path
 between them; each then follows its tailing plan (``eq:tailing-plan``). A robot waits at a
 meeting point until the planned time plus a timeout; a neighbour that does not come is given
-up on for that meeting, and the ring carries on.
+up on and marked gone (``memory["ring_gone"]``), and the robot's ring closes around it: the
+gone robot's other neighbour becomes its neighbour. Fresh news of a gone robot brings it
+back: a late robot is not a dead one. The two neighbours of a failed robot give up on it at
+different times; a robot in contact with a peer that holds an appointment with it takes it on
+(``adopt_offered``), so that a meeting one side planned is never one the other side ignores.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Callable, List, Optional, Tuple
+from typing import Callable, FrozenSet, List, Optional, Tuple
 
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.ring import is_predecessor, plan_ring_meeting, ring_neighbours
 
 Chooser = Callable[[AgentView, core.Point, List[core.Point]], Optional[core.Point]]
+Appointment = Tuple[core.Point, float]
 
 DUE_SLACK = 20.0  # [s] an appointment this close counts as the meeting when both are in contact
 RECENT = 2.5  # [s] news this fresh means the two are meeting now
 SPARE = 10.0  # [s] a robot this far ahead of its appointment explores meanwhile
+GONE = "ring_gone"  # memory key: peer name -> time it was given up on [s]
+
+
+def ring_gone(robot: AgentView) -> FrozenSet[int]:
+    """The robots left out of this robot's ring: those it gave up on and has not heard from since.
+
+    Marks (``memory["ring_gone"]``, set by ``keep_appointments``) are dropped here as soon as
+    news of the robot is later than the mark.
+    """
+    marks = robot.memory.get(GONE)
+    if not marks:
+        return frozenset()
+    for name in [n for n, when in marks.items() if n in robot.peers and robot.peers[n].time > when]:
+        del marks[name]
+    return frozenset(int(name.rsplit("_", 1)[1]) for name in marks)
 
 
 def _leg_time(robot: AgentView, start: core.Point, goal: core.Point) -> float:
@@ -50,7 +70,8 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
             points (others' frontiers); None if none.
     """
     me = robot.index
-    for j in ring_neighbours(me, robots):
+    gone = ring_gone(robot)
+    for j in ring_neighbours(me, robots, gone):
         name = f"robot_{j}"
         peer = robot.peers.get(name)
         if name not in robot.contacts or peer is None or t - peer.time > RECENT:
@@ -58,7 +79,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
         appointment = robot.appointments.get(name)
         if appointment is not None and appointment[1] > t + DUE_SLACK:
             continue  # already planned at this contact, or not yet due
-        first, second = (robot, peer) if is_predecessor(me, j, robots) else (peer, robot)
+        first, second = (robot, peer) if is_predecessor(me, j, robots, gone) else (peer, robot)
         first_name = robot.name if first is robot else name
         second_name = name if first is robot else robot.name
         first_apps = robot.appointments if first is robot else peer.appointments
@@ -83,6 +104,14 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
     return None
 
 
+def _offer(t: float, robot: AgentView, name: str) -> Optional[Appointment]:
+    """The appointment with this robot that peer ``name`` held when last heard, if within ``RECENT``."""
+    peer = robot.peers.get(name)
+    if peer is None or t - peer.time > RECENT:
+        return None
+    return peer.appointments.get(robot.name)
+
+
 def adopt_postponed(t: float, robot: AgentView, robots: int) -> None:
     """Takes on a meeting time that the predecessor postponed for its return (``eq:return-event``).
 
@@ -90,14 +119,28 @@ def adopt_postponed(t: float, robot: AgentView, robots: int) -> None:
     and, if so, moves their meeting later; its successor learns the new time from the
     predecessor's appointments in their exchanges while they are still in contact.
     """
-    for j in ring_neighbours(robot.index, robots):
+    gone = ring_gone(robot)
+    for j in ring_neighbours(robot.index, robots, gone):
         name = f"robot_{j}"
-        peer = robot.peers.get(name)
-        mine = robot.appointments.get(name)
-        if peer is None or mine is None or t - peer.time > RECENT or not is_predecessor(j, robot.index, robots):
+        mine, theirs = robot.appointments.get(name), _offer(t, robot, name)
+        if mine is None or theirs is None or not is_predecessor(j, robot.index, robots, gone):
             continue
-        theirs = peer.appointments.get(robot.name)
-        if theirs is not None and math.dist(theirs[0], mine[0]) < 1.0 and theirs[1] > mine[1]:
+        if math.dist(theirs[0], mine[0]) < 1.0 and theirs[1] > mine[1]:
+            robot.appointments[name] = theirs
+
+
+def adopt_offered(t: float, robot: AgentView) -> None:
+    """Takes on the upcoming appointment a peer in contact holds with this robot, if it differs.
+
+    The neighbours of a failed robot give up on it at different times, so one may plan a
+    meeting with a robot that does not count it as a neighbour yet, or both may plan at
+    different exchanges. The robot takes the peer's appointment when it has none with that
+    peer, or when the peer's is later (by time, then point) than its own: both sides end with
+    the same one, the later of the two, which is also the postponed one of ``eq:return-event``.
+    """
+    for name in sorted(robot.contacts):
+        theirs, mine = _offer(t, robot, name), robot.appointments.get(name)
+        if theirs is not None and theirs[1] > t and (mine is None or (theirs[1], theirs[0]) > (mine[1], mine[0])):
             robot.appointments[name] = theirs
 
 
@@ -118,18 +161,20 @@ def keep_appointments(t: float, robot: AgentView, timeout: float, spare_time_exp
                       ) -> Optional[Plan]:
     """The plan towards the earliest appointment when it is time to go, or waiting there.
 
-    Appointments more than ``timeout`` past their time are dropped: the ring carries on.
+    Appointments more than ``timeout`` past their time are dropped and their peers marked gone
+    (``ring_gone``): the ring closes around them.
 
     Args:
         t: now [s].
-        robot: the robot's view; expired appointments are removed from it.
+        robot: the robot's view; expired appointments are removed from it, their peers marked gone.
         timeout: how long past an appointment's time the robot waits [s].
         spare_time_explores: with time to spare before the appointment, return None so that
             the robot explores meanwhile (``eq:update_frontier``); False to go (or wait) anyway.
     """
     for name, (_, when) in list(robot.appointments.items()):
         if t > when + timeout:
-            del robot.appointments[name]  # the neighbour did not come: give up on this meeting
+            del robot.appointments[name]  # the neighbour did not come: give up on it
+            robot.memory.setdefault(GONE, {})[name] = t
     if not robot.appointments:
         return None
     name, (point, when) = min(robot.appointments.items(), key=lambda kv: kv[1][1])

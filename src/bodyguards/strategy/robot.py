@@ -22,7 +22,15 @@ from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
-from bodyguards.strategy.ring_robot import adopt_postponed, can_make, keep_appointments, next_appointment, ring_meeting
+from bodyguards.strategy.ring_robot import (
+    adopt_offered,
+    adopt_postponed,
+    can_make,
+    keep_appointments,
+    next_appointment,
+    ring_gone,
+    ring_meeting,
+)
 
 
 @dataclass(frozen=True)
@@ -157,13 +165,14 @@ class BodyGuardsRobot:
         mem = robot.memory
         plan = robot.plan
         n = robot.params.robots
+        adopt_offered(t, robot)
         adopt_postponed(t, robot, n)
         t0 = time.perf_counter()
         tail = ring_meeting(t, robot, n, self._choose)
         if tail is not None:
             self._timing(robot, "meeting", t0)
             peer = mem["ring_peer"]
-            if is_predecessor(robot.index, _index(peer), n):
+            if is_predecessor(robot.index, _index(peer), n, ring_gone(robot)):
                 # subsubsec:integration-return-event: the predecessor, who has the latest
                 # news, decides now whether to see the operator before the next meeting.
                 mem["next_return_check"] = -math.inf
@@ -172,8 +181,8 @@ class BodyGuardsRobot:
         frontier = mem.get("ring_frontier")
         if plan.mode == "ring" and plan.waypoints and frontier is not None and _passed(plan, frontier):
             mem["ring_frontier"] = None  # eq:update_frontier: its frontier is behind; use the slack
-        elif plan.mode == "ring" and plan.waypoints:
-            return self._maybe_return(t, robot, plan)  # follow the tailing plan
+        elif plan.mode == "ring" and plan.waypoints and plan.target in _appointment_points(robot):
+            return self._maybe_return(t, robot, plan)  # follow the tailing plan (unless its meeting was replaced)
         going = keep_appointments(t, robot, self.params.meeting_timeout)
         if going is not None:
             return going  # no time to spare: to the meeting point, or wait there
