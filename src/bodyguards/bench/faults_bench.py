@@ -12,7 +12,6 @@ with its status and the ``bodyguards run`` command that replays it.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 from pathlib import Path
@@ -20,7 +19,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence
 
 from bodyguards.bench.runs import is_success, row_key, world_label, world_path
 from bodyguards.bench.runs_csv import RunsFile
-from bodyguards.bench.sweep import RunSpec, format_report, open_executor, run_sweep, sweep_status
+from bodyguards.bench.sweep import RunSpec, print_figures, sweep_command
 from bodyguards.world.faults import RobotFailure
 
 DEFAULT_FAILURE = RobotFailure(1, 100.0)
@@ -167,18 +166,9 @@ def main(args) -> int:
     faults = fault_overrides(failure, args.packet_loss, args.pose_noise)
     specs = faults_specs(worlds, methods[0], args.robots, args.seeds, faults)
     runs = RunsFile(Path(args.out) / "runs.csv")
-    try:
-        with open_executor(args.workers, args.scheduler) as executor:
-            report = run_sweep(specs, runs, executor, progress=not args.json)
-    except (ImportError, OSError) as err:  # no dask.distributed, no scheduler there, or runs.csv I/O
-        print(f"error: {str(err).splitlines()[0] if str(err) else type(err).__name__}", file=sys.stderr)
+    report = sweep_command(specs, runs, args.workers, args.scheduler, progress=not args.json)
+    if report is None:
         return 1
     rows = runs.load()
     stats = tally(rows, specs)
-    if args.json:
-        print(json.dumps(stats, indent=2))
-    else:
-        print(format_tally(stats, rows, specs, faults))
-        print(format_report(report))
-        print(f"wrote {runs.path}")
-    return sweep_status(report)
+    return print_figures(stats, lambda: format_tally(stats, rows, specs, faults), report, runs, args.json)

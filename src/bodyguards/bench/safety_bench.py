@@ -27,7 +27,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence
 
 from bodyguards.bench.runs import flatten_summary, is_success, row_key, run_key
 from bodyguards.bench.runs_csv import RunsFile
-from bodyguards.bench.sweep import RunSpec, format_report, open_executor, run_sweep, sweep_status
+from bodyguards.bench.sweep import RunSpec, print_figures, sweep_command
 
 DEFAULT_METHODS = ("bodyguards", "nprz")
 WORLD_PREFIX = "generated:"
@@ -207,18 +207,9 @@ def main(args) -> int:
         return 2
     specs = safety_specs(args.missions, methods, args.first_seed, args.robots, args.time_limit)
     runs = RunsFile(Path(args.out) / "runs.csv")
-    try:
-        with open_executor(args.workers, args.scheduler) as executor:
-            report = run_sweep(specs, runs, executor, task=safety_task, progress=not args.json)
-    except (ImportError, OSError) as err:  # no dask.distributed, no scheduler there, or runs.csv I/O
-        print(f"error: {str(err).splitlines()[0] if str(err) else type(err).__name__}", file=sys.stderr)
+    report = sweep_command(specs, runs, args.workers, args.scheduler, task=safety_task, progress=not args.json)
+    if report is None:
         return 1
     rows = runs.load()
     stats = tally(rows, specs)
-    if args.json:
-        print(json.dumps(stats, indent=2))
-    else:
-        print(format_tally(stats, rows, args.robots is not None))
-        print(format_report(report))
-        print(f"wrote {runs.path}")
-    return sweep_status(report)
+    return print_figures(stats, lambda: format_tally(stats, rows, args.robots is not None), report, runs, args.json)

@@ -162,11 +162,11 @@ def run_sweep(specs: Sequence[RunSpec], runs: RunsFile, executor: Executor, task
 
 
 def sweep_command(specs: Sequence[RunSpec], runs: RunsFile, workers: Optional[int],
-                  scheduler: Optional[str]) -> Optional[SweepReport]:
+                  scheduler: Optional[str], task: Task = run_task, progress: bool = True) -> Optional[SweepReport]:
     """:func:`run_sweep` for a command: the report, or None after a one-line error (I/O, no scheduler)."""
     try:
         with open_executor(workers, scheduler) as executor:
-            return run_sweep(specs, runs, executor)
+            return run_sweep(specs, runs, executor, task=task, progress=progress)
     except ImportError as err:
         if not scheduler:
             raise
@@ -176,6 +176,19 @@ def sweep_command(specs: Sequence[RunSpec], runs: RunsFile, workers: Optional[in
         where = f" (Dask scheduler {scheduler})" if scheduler else ""
         print(f"error{where}: {str(err).splitlines()[0] if str(err) else type(err).__name__}", file=sys.stderr)
         return None
+
+
+def print_figures(stats: Any, text: Callable[[], str], report: SweepReport, runs: RunsFile, as_json: bool) -> int:
+    """A bench's figures: ``stats`` as JSON, or ``text()`` with the sweep's line; returns the exit status."""
+    import json
+
+    if as_json:
+        print(json.dumps(stats, indent=2))
+    else:
+        print(text())
+        print(format_report(report))
+        print(f"wrote {runs.path}")
+    return sweep_status(report)
 
 
 def _collect(wait_for: List[Future], specs: Mapping[Future, RunSpec], recorded: Set[Future], runs: RunsFile,
