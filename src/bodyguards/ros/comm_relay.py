@@ -100,12 +100,12 @@ def read_params() -> RelayParams:
         log_path=params.get("log_path", "", str),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
-        packet_loss=_packet_loss(params.get("packet_loss", -1.0, float)),
+        packet_loss=packet_loss_param(params.get("packet_loss", -1.0, float)),
         seed=params.get("seed", 0, int),
     )
 
 
-def _packet_loss(value: float) -> float:
+def packet_loss_param(value: float) -> float:
     """``~packet_loss``: a probability, or negative for the mission's."""
     if value > 1.0:
         raise params.ParamError(f"~packet_loss: must be in [0, 1] (or negative: the mission's), got {value:g}")
