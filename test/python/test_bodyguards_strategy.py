@@ -36,6 +36,36 @@ def test_operator_estimate_walks_the_last_plan_at_the_operator_speed():
     assert estimate_operator(_robot_with_news(None), 5.0) is None
 
 
+def test_a_return_that_found_nobody_predicts_where_the_operator_went_once():
+    """The operator's news predates the robot's map: with it, the operator took a new temporary goal."""
+    from bodyguards.strategy.robot import BodyGuardsRobot
+
+    corridor = ascii_grid(["........................"], resolution=0.5)  # 12 m, the goal at its end
+    params = MissionParams(goal=(11.75, 0.25), robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
+                           detection_range=3.0, comm_range=5.0, replan_period=2.0)
+    knowledge = Knowledge.unknown_like(corridor)
+    knowledge.observe(corridor, np.ones(corridor.shape, bool), 0.0, np.ones(corridor.shape, bool))
+    news = OperatorNews(time=10.0, position=(0.25, 0.25), plan=Plan((), "wait", (0.25, 0.25)))
+    robot = AgentView("robot_0", 0, (6.0, 0.25), knowledge, params, operator_news=news)
+    robot.memory.update(operator_view=knowledge.risk_view(), operator_adversaries=())
+    assert estimate_operator(robot, 40.0)[0] == pytest.approx((0.25, 0.25))  # it waits where it was
+    strategy = BodyGuardsRobot()
+    assert strategy._predict_replan(robot)  # with the whole corridor known, it walks to the goal
+    position, rest, _ = estimate_operator(robot, 20.0)  # 5 m along its new path
+    assert position == pytest.approx((5.25, 0.25), abs=0.3)
+    assert rest and rest[-1] == pytest.approx(params.goal, abs=0.3)
+    assert not strategy._predict_replan(robot)  # one prediction per news: then the news is stale
+
+
+def test_bench_safety_mission_15_is_no_longer_a_timeout():
+    """Both robots' returns found nobody, marked the news stale and never came back."""
+    from bodyguards.bench.safety_bench import mission_world, safety_task
+    from bodyguards.world.generate_mission import team_size
+
+    row = safety_task(mission_world(15), "bodyguards", team_size(15), 15)
+    assert row["status"] == "reached" and row["safety_violations"] == 0
+
+
 @pytest.mark.parametrize("world", ["tiny_corridor", "tiny_rooms"])
 def test_bodyguards_escorts_the_operator_safely_on_tiny_worlds(tmp_path, world):
     assert cli.main(["run", str(WORLDS / f"{world}.yaml"), "--method", "bodyguards", "--out", str(tmp_path)]) == 0

@@ -20,6 +20,7 @@ from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.news import news_moves_operator
+from bodyguards.strategy.operator import plan_operator
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import (
@@ -109,12 +110,19 @@ def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point
 
 
 def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
-    """The operator's estimated position, remaining path and the time it reaches its target [s]."""
+    """The operator's estimated position, remaining path and the time it reaches its target [s].
+
+    The operator walks the plan of its latest news, or, once a return to that estimate found
+    nobody, the plan the robot predicts it made on the map it was given then
+    (``memory["operator_replan"]``, see :meth:`BodyGuardsRobot._predict_replan`).
+    """
     news = robot.operator_news
     if news is None:
         return None
     speed = robot.params.operator_speed
-    position, rest = _walk(news.position, news.plan.waypoints, speed * max(0.0, t - news.time))
+    replan = robot.memory.get("operator_replan")
+    waypoints = replan[1] if replan is not None and replan[0] == news.time else news.plan.waypoints
+    position, rest = _walk(news.position, waypoints, speed * max(0.0, t - news.time))
     remaining = sum(math.dist(a, b) for a, b in zip([position, *rest[:-1]], rest))
     return position, rest, t + remaining / speed
 
@@ -139,6 +147,28 @@ class BodyGuardsRobot:
             mem["operator_adversaries"] = robot.knowledge.adversary_list()
         return True
 
+    def _predict_replan(self, robot: AgentView) -> bool:
+        """After a return found nobody: the operator's plan on the map it was given, if new.
+
+        The operator's news was sent before it heard the robot's, so it tells the plan the
+        operator had before; with the robot's map it may well have gone elsewhere (a new
+        temporary goal), and waits there for news. The operator's map is modelled as
+        ``memory["operator_view"]``. Each news gets one such prediction: True when the robot
+        should try again on it, False when the news is stale for good.
+        """
+        mem, news = robot.memory, robot.operator_news
+        if news is None or "operator_view" not in mem or mem.get("operator_replan", (None,))[0] == news.time:
+            return False
+        decision = plan_operator(news.position, mem["operator_view"], mem["operator_adversaries"], robot.params.goal,
+                                 self.return_params.operator_params())
+        before = news.plan.target if news.plan.target is not None else news.position
+        if not decision.path or math.dist(decision.target, before) <= 1.5 * robot.knowledge.grid.resolution:
+            return False
+        mem["operator_replan"] = (news.time, tuple(decision.path))
+        mem["next_return_check"] = -math.inf  # look again now, with the new estimate
+        mem.pop("checked_version", None)
+        return True
+
     @staticmethod
     def _timing(robot: AgentView, kind: str, t0: float) -> None:
         robot.memory.setdefault("timings", {}).setdefault(kind, []).append((time.perf_counter() - t0) * 1e3)
@@ -154,7 +184,7 @@ class BodyGuardsRobot:
                 return plan
             if t <= mem.get("meeting_time", -math.inf) + self.params.meeting_timeout:
                 return Plan((), "wait", plan.target)
-            if robot.operator_news is not None:
+            if robot.operator_news is not None and not self._predict_replan(robot):
                 mem["stale_news"] = robot.operator_news.time  # nobody came: stop chasing this news
         if self.params.ring and robot.params.robots >= 2:
             return self._ring_plan(t, robot)
