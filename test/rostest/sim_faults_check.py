@@ -13,15 +13,14 @@ after it failed (its log); with packet loss, lost attempts are logged and counte
 import json
 import math
 import threading
-import time
 import unittest
 from pathlib import Path
 
 import rospy
 import rostest
 from bodyguards.msg import FailedRobots
+from mission_end import MissionEnd
 from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool, String
 
 TIME_OFFSET_S = 1.0  # sim_node: ROS time = mission time + 1 s
 
@@ -35,13 +34,7 @@ class SimFaultsTest(unittest.TestCase):
         when = float(when)
         lossy = rospy.get_param("~lossy", False)
         lock = threading.Lock()
-        seen = {"done": False, "status": None, "failed": None, "odom": []}
-
-        def keep(key):
-            def callback(msg):
-                with lock:
-                    seen[key] = msg.data
-            return callback
+        seen = {"failed": None, "odom": []}
 
         def failed(msg):
             with lock:
@@ -52,18 +45,12 @@ class SimFaultsTest(unittest.TestCase):
                 p = msg.pose.pose.position
                 seen["odom"].append((msg.header.stamp.to_sec() - TIME_OFFSET_S, p.x, p.y))
 
-        rospy.Subscriber("/mission/done", Bool, keep("done"))
-        rospy.Subscriber("/mission/status", String, keep("status"))
+        end = MissionEnd()
         rospy.Subscriber("/mission/failed_robots", FailedRobots, failed)
         rospy.Subscriber(f"/{robot}/odom", Odometry, odom)
-        deadline = time.monotonic() + rospy.get_param("~timeout", 80.0)
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with lock:
-                if seen["done"]:
-                    break
-            time.sleep(0.2)
-        self.assertTrue(seen["done"], f"the mission did not end in time (status {seen['status']})")
-        self.assertEqual(seen["status"], expect)
+        self.assertTrue(end.wait(rospy.get_param("~timeout", 80.0)),
+                        f"the mission did not end in time (status {end.status})")
+        self.assertEqual(end.status, expect)
         summary = json.loads((out / "summary.json").read_text())
         self.assertEqual(summary["status"], expect)
         self.assertEqual(summary["safety_violations"], 0)

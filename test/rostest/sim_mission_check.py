@@ -8,7 +8,6 @@ maps, their move_base and each link of their tf chains).
 
 import json
 import threading
-import time
 import unittest
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import rosgraph
 import rospy
 import rostest
 from bodyguards.msg import CommEvent, RobotPlan
-from std_msgs.msg import Bool, String
+from mission_end import MissionEnd
 from tf2_msgs.msg import TFMessage
 
 
@@ -27,13 +26,7 @@ class SimMissionTest(unittest.TestCase):
         robots = [f"robot_{i}" for i in range(rospy.get_param("~robots", 2))]
         platform = rospy.get_param("~platform", "kinematic")
         lock = threading.Lock()
-        seen = {"done": False, "status": None, "events": [], "modes": set(), "tf": {}}
-
-        def keep(key):
-            def callback(msg):
-                with lock:
-                    seen[key] = msg.data
-            return callback
+        seen = {"events": [], "modes": set(), "tf": {}}
 
         def event(msg):
             with lock:
@@ -49,21 +42,15 @@ class SimMissionTest(unittest.TestCase):
                 for t in msg.transforms:
                     seen["tf"].setdefault((t.header.frame_id, t.child_frame_id), set()).add(who)
 
-        rospy.Subscriber("/mission/done", Bool, keep("done"))
-        rospy.Subscriber("/mission/status", String, keep("status"))
+        end = MissionEnd()
         rospy.Subscriber("/comm/events", CommEvent, event)
         rospy.Subscriber("/tf", TFMessage, tf)
         rospy.Subscriber("/tf_static", TFMessage, tf)
         for robot in robots:
             rospy.Subscriber(f"/{robot}/plan", RobotPlan, plan)
-        deadline = time.monotonic() + rospy.get_param("~timeout", 55.0)
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with lock:
-                if seen["done"]:
-                    break
-            time.sleep(0.2)
-        self.assertTrue(seen["done"], f"the mission did not end in time (status {seen['status']})")
-        self.assertEqual(seen["status"], "reached")
+        self.assertTrue(end.wait(rospy.get_param("~timeout", 55.0)),
+                        f"the mission did not end in time (status {end.status})")
+        self.assertEqual(end.status, "reached")
         summary = json.loads((out / "summary.json").read_text())
         self.assertEqual(summary["status"], "reached")
         self.assertEqual(summary["robots"], len(robots))
