@@ -169,8 +169,18 @@ def format_tally(stats: Mapping[str, Mapping[str, Any]], rows: Sequence[Mapping[
         for seed in s["failed_seeds"]:
             row = by_key[(method, seed)]
             lines.append(f"  {method} seed {seed}: {row['status']}, {int(row.get('safety_violations') or 0)} "
-                         f"violations, {row.get('mission')} -- {replay_command(row, robots_given)}")
+                         f"violations{_progress(row)}, {row.get('mission')} -- {replay_command(row, robots_given)}")
     return "\n".join(lines)
+
+
+def _progress(row: Mapping[str, Any]) -> str:
+    """How far a mission that did not succeed got: what the robots explored, what the operator knew."""
+    try:
+        explored = float(row["explored_fraction"])
+        known = float(row["operator_received_area_m2"])
+    except (KeyError, TypeError, ValueError):
+        return ""
+    return f", robots explored {explored:.0%}, the operator knew {known:.0f} m2 at {float(row['sim_time_s']):.0f} s"
 
 
 def add_parser(suites) -> argparse.ArgumentParser:
