@@ -82,7 +82,8 @@ def test_bench_json_reports_failed_seeds_that_replay(tmp_path, capsys):
     assert "2 runs: 0 run now, 2 already in runs.csv" in text
     seven = rows[7]
     assert (f"reference seed 7: timeout, 0 violations, robots explored {float(seven['explored_fraction']):.0%}, "
-            f"the operator knew {float(seven['operator_received_area_m2']):.0f} m2 at 300 s, {seven['mission']}") in text
+            f"the operator knew {float(seven['operator_received_area_m2']):.0f} m2 at 300 s, "
+            f"{seven['mission']}") in text
 
 
 def _runs(folder):
