@@ -112,3 +112,21 @@ def test_cli_closes_the_bag_and_writes_the_summary_on_sigterm_and_ctrl_c(tmp_pat
     last = max(max(v) for v in stamps.values())
     assert last == pytest.approx(OFFSET_NS + summary["sim_time_s"] * 1e9, abs=1e6)  # recorded up to the end
     assert not os.path.exists(tmp_path / "mission.orig.bag")
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_a_stop_signal_is_noted_even_where_an_exception_would_be_lost(signum):
+    from bodyguards.sim.command import StopOnSignal
+
+    before = signal.getsignal(signum)
+
+    class Finalized:
+        def __del__(self):  # a handler raising here would be ignored by Python
+            os.kill(os.getpid(), signum)
+
+    with StopOnSignal() as stop:
+        stop.check()  # nothing asked yet
+        Finalized()  # the signal lands inside a finalizer
+        with pytest.raises(KeyboardInterrupt):
+            stop.check()
+    assert signal.getsignal(signum) is before

@@ -120,19 +120,24 @@ def run_main(args) -> int:
     update, bar = _progress(sim.config.time_limit)
     written = [out / "summary.json"]
     t0 = time.perf_counter()
-    previous = signal.signal(signal.SIGTERM, _terminate)  # like Ctrl-C: close the records cleanly
+    stop = StopOnSignal()
+
+    def step_done(t: float) -> None:
+        stop.check()
+        if update is not None:
+            update(t)
+
     try:
-        with ExitStack() as records:
+        with stop, ExitStack() as records:
             if args.bag:
                 from bodyguards.record.bag import MissionBag
 
                 records.enter_context(MissionBag(out / "mission.bag", sim))
                 written.append(out / "mission.bag")
-            sim.run(progress=update)
+            sim.run(progress=step_done)
     except KeyboardInterrupt:
         print("interrupted: writing what was measured so far", file=sys.stderr)
     finally:
-        signal.signal(signal.SIGTERM, previous)
         if bar is not None:
             bar.close()
         result = summary(sim, time.perf_counter() - t0)
@@ -144,8 +149,36 @@ def run_main(args) -> int:
     return 0 if result["status"] in OUTCOMES else 1
 
 
-def _terminate(signum, frame) -> None:
-    raise KeyboardInterrupt
+class StopOnSignal:
+    """Ctrl-C (SIGINT) and SIGTERM stop a run after its current step, so its records close cleanly.
+
+    The handler only notes the signal and :meth:`check` raises ``KeyboardInterrupt`` from the
+    simulation loop. An exception raised by the handler itself would be lost whenever the
+    signal lands while Python runs a finalizer (a solver's ``__del__``, say): Python ignores
+    exceptions there, and the run would go on to its end.
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        self.signum = None
+        self._previous = {}
+
+    def __enter__(self) -> StopOnSignal:
+        self._previous = {s: signal.signal(s, self._on_signal) for s in self.SIGNALS}
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+
+    def _on_signal(self, signum, frame) -> None:
+        self.signum = signum
+
+    def check(self) -> None:
+        """Raises ``KeyboardInterrupt`` once a stop was asked for."""
+        if self.signum is not None:
+            raise KeyboardInterrupt
 
 
 def _figures(sim, out: Path, plot: bool, gif: bool) -> list:
