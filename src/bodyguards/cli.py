@@ -8,6 +8,9 @@ import sys
 from bodyguards import __version__
 from bodyguards.bench import options
 
+# `bodyguards bench SUITE` -> the module in bodyguards.bench whose main(args) runs it (imported on use).
+BENCH_MODULES = {"core": "core_bench", "sim": "sim_bench", "table1": "table1", "safety": "safety_bench",
+                 "faults": "faults_bench", "sensitivity": "sensitivity"}
 TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "ttc", "nprz")  # the methods of Table I
 
 
@@ -110,30 +113,10 @@ def _methods():
 def main(argv: list[str] | None = None) -> int:
     """Runs the command line; returns the exit status."""
     args = build_parser().parse_args(argv)
-    if args.command == "bench" and args.suite == "core":
-        from bodyguards.bench import core_bench
+    if args.command == "bench":
+        import importlib
 
-        return core_bench.main(args)
-    if args.command == "bench" and args.suite == "sim":
-        from bodyguards.bench import sim_bench
-
-        return sim_bench.main(args)
-    if args.command == "bench" and args.suite == "table1":
-        from bodyguards.bench import table1
-
-        return table1.main(args)
-    if args.command == "bench" and args.suite == "safety":
-        from bodyguards.bench import safety_bench
-
-        return safety_bench.main(args)
-    if args.command == "bench" and args.suite == "faults":
-        from bodyguards.bench import faults_bench
-
-        return faults_bench.main(args)
-    if args.command == "bench" and args.suite == "sensitivity":
-        from bodyguards.bench import sensitivity
-
-        return sensitivity.main(args)
+        return importlib.import_module(f"bodyguards.bench.{BENCH_MODULES[args.suite]}").main(args)
     from bodyguards.sim import command
 
     if args.command == "run":
