@@ -113,16 +113,21 @@ VALID_MISSION = {"world": "room.world", "resolution": 0.5, "start": [0.5, 0.5], 
 
 
 @st.composite
-def missions(draw):
-    """A valid mission with a few keys dropped, replaced or added."""
-    doc = dict(VALID_MISSION)
-    for key in draw(st.lists(st.sampled_from(sorted(VALID_MISSION)), unique=True, max_size=1)):
+def mutated(draw, valid, keys):
+    """``valid`` with a few keys dropped, replaced (values drawn from ``keys``) or added."""
+    doc = dict(valid)
+    for key in draw(st.lists(st.sampled_from(sorted(valid)), unique=True, max_size=1)):
         del doc[key]
-    for key in draw(st.lists(st.sampled_from(sorted(KEYS)), unique=True, max_size=3)):
-        doc[key] = draw(KEYS[key])
+    for key in draw(st.lists(st.sampled_from(sorted(keys)), unique=True, max_size=3)):
+        doc[key] = draw(keys[key])
     if draw(st.sampled_from([False] * 9 + [True])):
         doc[draw(st.text(min_size=1, max_size=5))] = draw(values)
     return doc
+
+
+def missions():
+    """A valid mission with a few keys dropped, replaced or added."""
+    return mutated(VALID_MISSION, KEYS)
 
 
 @_settings(1000)
@@ -162,17 +167,9 @@ VALID_MAP = {"image": "map.png", "resolution": 0.5, "origin": [0.0, 0.0, 0.0], "
              "occupied_thresh": 0.65, "free_thresh": 0.196}
 
 
-@st.composite
-def map_docs(draw):
+def map_docs():
     """A valid map_server YAML with a few keys dropped, replaced or added."""
-    doc = dict(VALID_MAP)
-    for key in draw(st.lists(st.sampled_from(sorted(VALID_MAP)), unique=True, max_size=1)):
-        del doc[key]
-    for key in draw(st.lists(st.sampled_from(sorted(MAP_KEYS)), unique=True, max_size=3)):
-        doc[key] = draw(MAP_KEYS[key])
-    if draw(st.sampled_from([False] * 9 + [True])):
-        doc[draw(st.text(min_size=1, max_size=5))] = draw(values)
-    return doc
+    return mutated(VALID_MAP, MAP_KEYS)
 
 
 @_settings(900)
