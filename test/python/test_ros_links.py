@@ -92,10 +92,10 @@ def test_lost_deliveries_are_seeded_and_retried_until_through_replaced_or_out_of
     assert faults.retries() == [("robot_0", "operator", "packet 1")]
     faults.attempt("robot_0", "operator", "packet 2")  # lost again: only the newest is kept
     assert faults.retries() == [("robot_0", "operator", "packet 2")]
-    faults.replace("robot_0", "operator")  # the sender's next packet is on its way
+    faults.forget("robot_0", "operator")  # the sender's next packet is on its way
     assert faults.retries() == []
     faults.attempt("robot_0", "operator", "packet 3")
-    faults.give_up("robot_0", "operator")  # out of range: not retried
+    faults.forget("robot_0", "operator")  # out of range: not retried
     assert faults.retries() == []
     faults.attempt("robot_1", "robot_0", "packet 4")
     faults.set_failed({"robot_1": 5.0})  # a dead robot's packet is not retried

@@ -196,14 +196,11 @@ class RelayFaults(Generic[P]):
         self._pending.pop(key, None)
         return ""
 
-    def replace(self, sender: str, receiver: str) -> None:
-        """A newer packet of ``sender`` for ``receiver`` is on its way: the older one is not retried."""
+    def forget(self, sender: str, receiver: str) -> None:
+        """The lost packet of ``sender`` for ``receiver`` is not retried: a newer one is on its
+        way, or the link is down (a lost packet is retried only while in range)."""
         self._pending.pop((sender, receiver), None)
 
     def retries(self) -> List[Tuple[str, str, P]]:
         """The lost packets to attempt again, as ``(sender, receiver, packet)``."""
         return [(s, r, packet) for (s, r), packet in self._pending.items()]
-
-    def give_up(self, sender: str, receiver: str) -> None:
-        """The link is down: a lost packet is retried only while in range."""
-        self._pending.pop((sender, receiver), None)

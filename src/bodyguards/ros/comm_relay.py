@@ -244,7 +244,7 @@ class CommRelay:
             if receiver == packet.sender or (packet.receiver and packet.receiver != receiver):
                 continue
             with self.lock:
-                self.faults.replace(packet.sender, receiver)
+                self.faults.forget(packet.sender, receiver)  # this newer packet replaces a lost one
             self._deliver(packet, receiver, t)
 
     def _deliver(self, packet: Packet, receiver: str, t: float) -> None:
@@ -274,7 +274,7 @@ class CommRelay:
             with self.lock:
                 up = self.link(sender, receiver, t).connected
                 if not up:
-                    self.faults.give_up(sender, receiver)
+                    self.faults.forget(sender, receiver)
             if up:
                 self._deliver(packet, receiver, t)
 
