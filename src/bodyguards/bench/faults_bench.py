@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+from collections import Counter
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence
 
@@ -83,7 +84,7 @@ def tally(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec]) -> Dict[s
                 "violations": sum(int(r.get("safety_violations") or 0) > 0 for r in chosen),
                 "mean_reach_time_s": _mean_reach(chosen),
                 "failed_seeds": sorted(int(r["seed"]) for r in chosen if not is_success(r)),
-                "statuses": dict(sorted(_count(str(r.get("status")) for r in chosen).items())),
+                "statuses": dict(sorted(Counter(str(r.get("status")) for r in chosen).items())),
             }
         both = [s for s in paired["with"] if s in paired["without"]
                 and is_success(paired["with"][s]) and is_success(paired["without"][s])]
@@ -96,13 +97,6 @@ def tally(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec]) -> Dict[s
         entry["paired_seeds"] = len(both)
         out[label] = entry
     return out
-
-
-def _count(items) -> Dict[str, int]:
-    counts: Dict[str, int] = {}
-    for item in items:
-        counts[item] = counts.get(item, 0) + 1
-    return counts
 
 
 def format_tally(stats: Mapping[str, Mapping[str, Any]], rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec],
