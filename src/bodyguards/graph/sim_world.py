@@ -295,7 +295,7 @@ class SimWorld:
             self._started = True
             for agent in self.agents():
                 agent.trajectory.append((0.0, *agent.view.position))
-        ended = [(index, self._fail(index)) for index in self._new_failures()]
+        ended = [(robot.view.index, self._fail(robot.view.index)) for robot in sim.apply_failures()]
         ended += self._step_tracked(dt) if self.tracked else self._step_robots(dt)
         operator = sim.operator
         before = operator.view.position
@@ -314,9 +314,6 @@ class SimWorld:
     def failed(self) -> Dict[str, float]:
         """The robots that have failed, by name, and when [s]."""
         return {r.view.name: r.failed_at for r in self.sim.robots if r.failed_at is not None}
-
-    def _new_failures(self) -> List[int]:
-        return [r.view.index for r in self.sim.apply_failures()]
 
     def _fail(self, index: int) -> Navigation:
         """Robot ``index`` has failed (the engine stopped it): its goal, if any, ends aborted."""

@@ -167,7 +167,6 @@ class SimNode:
         self._map_versions: Dict[str, int] = {}
         self._map_sent: Dict[str, float] = {}
         self._detected: Dict[str, int] = {}
-        self._announced: set = set()  # failed robots logged so far
         self.wall0 = time.monotonic()
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
@@ -209,7 +208,7 @@ class SimNode:
         rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
         self._publish_clock()
         self._publish_static()
-        self._publish_failed()
+        self._publish_failed({})
         pace = "on stage_sim's clock" if self.stage else f"{p.rate:.3g} x real time"
         rospy.loginfo("sim_node: mission %s, %d robots, seed %d, %s, %s platform, %s", mission.name,
                       len(self.names), p.seed, p.method, p.platform, pace)
@@ -325,9 +324,9 @@ class SimNode:
             self._apply_requests()
             report = self.world.sim.safety.report
             before = (report.risk_entries, report.unknown_entries)
-            failed_before = len(self.world.failed())
+            failed_before = self.world.failed()
             ended = self.world.step(dt)
-            failed_now = len(self.world.failed()) != failed_before
+            failed = self.world.failed()
             finished = [(i, self.nav_seq.pop(i, -1), nav) for i, nav in ended]
             after = (report.risk_entries, report.unknown_entries)
             where = self.world.sim.operator.view.position
@@ -337,18 +336,15 @@ class SimNode:
                           self.world.sim.t, kind, *where)
         for i, seq, nav in finished:
             self._finish(i, seq, nav)
-        if failed_now:
-            self._publish_failed()
+        if failed.keys() != failed_before.keys():
+            for name in sorted(failed.keys() - failed_before.keys()):
+                rospy.logwarn("sim_node: %s has failed at %.1f s: it stops and falls silent", name, failed[name])
+            self._publish_failed(failed)
         self._publish_clock()
         self._publish_state()
 
-    def _publish_failed(self) -> None:
-        with self.lock:
-            failed = self.world.failed()
-        for name, t in failed.items():
-            if name not in self._announced:
-                self._announced.add(name)
-                rospy.logwarn("sim_node: %s has failed at %.1f s: it stops and falls silent", name, t)
+    def _publish_failed(self, failed: Dict[str, float]) -> None:
+        """``/mission/failed_robots``: every robot that has failed so far, and when."""
         msg = FailedRobots(robots=list(failed), times=list(failed.values()))
         msg.header.stamp = rospy.Time.from_sec(self.ros_t)
         msg.header.frame_id = self.p.world_frame
