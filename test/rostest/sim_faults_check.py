@@ -7,7 +7,7 @@ delivery attempts must be lost), ``~timeout`` (wall seconds to wait for the end,
 
 Checked: the status and zero safety violations; ``/mission/failed_robots`` names the robot at
 its time; its odometry stands still from then on; the relay delivers nothing from or to it
-after it failed (its log); with packet loss, lost attempts are logged and counted in the summary.
+after it failed (its log); with packet loss, lost attempts are logged, and the summary counts those up to the end.
 """
 
 import json
@@ -23,6 +23,7 @@ from mission_end import MissionEnd
 from nav_msgs.msg import Odometry
 
 TIME_OFFSET_S = 1.0  # sim_node: ROS time = mission time + 1 s
+IN_FLIGHT_S = 1.0  # simulated time a /comm/deliveries message may take to reach sim_node
 
 
 class SimFaultsTest(unittest.TestCase):
@@ -69,9 +70,16 @@ class SimFaultsTest(unittest.TestCase):
         self.assertTrue(all(not r["delivered"] for r in late), f"the relay delivered {robot}'s packets after it failed")
         self.assertTrue(all(r["reason"].startswith(f"{robot} has failed") for r in late), late[:3])
         if lossy:
-            lost = [r for r in records if r["reason"].startswith("lost")]
-            self.assertTrue(lost, "packet loss on, but no delivery attempt was lost")
-            self.assertEqual(summary["lost_exchanges"], len(lost))
+            # The graph keeps running after the end (exit false): only attempts up to the end
+            # count, and those of the last moment may still have been in flight to sim_node.
+            end = summary["sim_time_s"] + TIME_OFFSET_S
+            lost = [r["t"] for r in records if r["reason"].startswith("lost")]
+            until_end = sum(t <= end for t in lost)
+            settled = sum(t <= end - IN_FLIGHT_S for t in lost)
+            self.assertTrue(settled, "packet loss on, but no delivery attempt was lost")
+            self.assertTrue(settled <= summary["lost_exchanges"] <= until_end,
+                            f"the summary counts {summary['lost_exchanges']} lost attempts; the relay logged "
+                            f"{until_end} up to the end, {settled} of them over {IN_FLIGHT_S:g} s before it")
 
 
 if __name__ == "__main__":

@@ -157,7 +157,7 @@ class CommRelay:
             Path(p.log_path).parent.mkdir(parents=True, exist_ok=True)
             self.log = open(p.log_path, "w")  # noqa: SIM115 - closed on shutdown
         self.pub_links = rospy.Publisher("comm/links", LinkState, queue_size=32)
-        self.pub_deliveries = rospy.Publisher("comm/deliveries", LinkState, queue_size=64)
+        self.pub_deliveries = rospy.Publisher("comm/deliveries", LinkState, queue_size=1000)  # counted: drop none
         self.pub_events = rospy.Publisher("comm/events", CommEvent, queue_size=16)
         self.pub_markers = rospy.Publisher("comm/link_markers", MarkerArray, queue_size=1, latch=True)
         self.inboxes = {name: rospy.Publisher(p.inbox.format(name=name), InfoPacket, queue_size=8)

@@ -201,7 +201,7 @@ class SimNode:
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
-        rospy.Subscriber("/comm/deliveries", LinkState, self.on_delivery, queue_size=64)
+        rospy.Subscriber("/comm/deliveries", LinkState, self.on_delivery, queue_size=1000)  # a count: drop none
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
