@@ -15,7 +15,7 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
-from bodyguards.msg import Adversary, InfoPacket, LinkState
+from bodyguards.msg import Adversary, InfoPacket, LinkCounts, LinkState
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TransformStamped
 
@@ -57,7 +57,8 @@ class RelayHarness(unittest.TestCase):
         cls.dynamic = tf2_ros.TransformBroadcaster()
         cls.positions = {"robot_0": (6.0, 2.0), "robot_1": (10.0, 2.0)}
         cls.lock = threading.Lock()
-        cls.inbox, cls.deliveries, cls.diagnostics = [], [], []
+        cls.inbox, cls.deliveries, cls.diagnostics, cls.counts = [], [], [], []
+        rospy.Subscriber("/comm/counts", LinkCounts, lambda m: cls._add(cls.counts, m))
         rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: cls._add(cls.diagnostics, m))
         rospy.Subscriber("/robot_1/packets_in", InfoPacket, lambda m: cls._add(cls.inbox, m))
         rospy.Subscriber("/comm/deliveries", LinkState, lambda m: cls._add(cls.deliveries, m))
@@ -104,6 +105,16 @@ class RelayHarness(unittest.TestCase):
         msg.plan.path.header.frame_id = "robot_0/map"
         msg.plan.path.poses = [pose]
         return msg
+
+    def totals(self, until=lambda c: True, wait=5.0):
+        """The relay's latest running totals (``/comm/counts``), waiting up to ``wait`` s for ``until``."""
+        deadline = time.monotonic() + wait
+        while True:
+            with self.lock:
+                latest = self.counts[-1] if self.counts else None
+            if (latest is not None and until(latest)) or time.monotonic() > deadline:
+                return latest
+            time.sleep(0.05)
 
     def send_and_wait(self, seq, sender="robot_0", wait=3.0, msg=None):
         """Publishes a packet; returns (delivered message or None, the relay's record or None)."""
@@ -165,6 +176,7 @@ class RelayTest(RelayHarness):
 
     def test_5_packets_over_the_limits_are_dropped_and_counted_by_reason(self):
         self.place((6.0, 2.0), (10.0, 2.0))  # in contact: only the limits stop these
+        before = self.totals()
         huge = self.packet(6)
         huge.map.info.width = huge.map.info.height = 5000  # 25e6 cells claimed, 100 carried
         ahead = self.packet(7)
@@ -190,6 +202,8 @@ class RelayTest(RelayHarness):
         for reason in ("too_large", "future", "nan"):
             self.assertEqual(counts.get(f"rejected {reason}"), "1", f"{reason}: {counts}")
         self.assertEqual(counts.get("rejected from robot_0"), "nan 1, too_large 1, future 1")  # by sender
+        after = self.totals(lambda c: c.malformed >= before.malformed + 3)
+        self.assertEqual((after.malformed - before.malformed, after.delivered - before.delivered), (3, 1))
 
 
 if __name__ == "__main__":

@@ -28,6 +28,8 @@ class RelayFaultsTest(RelayHarness):
         self.assertGreater(len(lost), 0, "packet loss 0.5 lost no attempt")
         self.assertGreaterEqual(len(through), PACKETS)
         self.assertTrue(all(d.a == "robot_0" and d.b == "robot_1" for d in lost))
+        totals = self.totals(lambda c: c.lost >= len(lost) and c.delivered >= len(through))
+        self.assertEqual((totals.lost, totals.delivered), (len(lost), len(through)), "/comm/counts")
 
     def test_2_a_failed_robot_falls_silent(self):
         self.place((6.0, 2.0), (10.0, 2.0))

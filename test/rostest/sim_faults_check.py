@@ -71,7 +71,7 @@ class SimFaultsTest(unittest.TestCase):
         self.assertTrue(all(r["reason"].startswith(f"{robot} has failed") for r in late), late[:3])
         if lossy:
             # The graph keeps running after the end (exit false): only attempts up to the end
-            # count, and those of the last moment may still have been in flight to sim_node.
+            # count, and the relay's totals of the last moment may still have been in flight.
             end = summary["sim_time_s"] + TIME_OFFSET_S
             lost = [r["t"] for r in records if r["reason"].startswith("lost")]
             until_end = sum(t <= end for t in lost)

@@ -7,7 +7,8 @@ threshold. On delivery it moves the packet into the receiver's map frame (known 
 poses, frames related by a rigid transform from tf; the map warped with OpenCV, as
 ``multirobot_map_merge`` does with known poses), so the receiver merges it cell by cell.
 Every delivery and drop is logged (rosout at debug level, ``comm/deliveries``, and a JSON-lines
-file), link states and communication events are published for the screen and the metrics.
+file) and counted (``comm/counts``, latched running totals); link states and communication
+events are published for the screen and the metrics.
 
 It injects the radio's faults (:class:`bodyguards.graph.links.RelayFaults`): a robot named on
 ``/mission/failed_robots`` has a dead radio, and each delivery attempt is lost with
@@ -36,7 +37,7 @@ from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, RelayFaults, SimulatedLinks
 from bodyguards.graph.packets import Packet, PacketError, is_agent, transform_packet
-from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkState
+from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, LinkState
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
@@ -157,7 +158,9 @@ class CommRelay:
             Path(p.log_path).parent.mkdir(parents=True, exist_ok=True)
             self.log = open(p.log_path, "w")  # noqa: SIM115 - closed on shutdown
         self.pub_links = rospy.Publisher("comm/links", LinkState, queue_size=32)
-        self.pub_deliveries = rospy.Publisher("comm/deliveries", LinkState, queue_size=1000)  # counted: drop none
+        self.pub_deliveries = rospy.Publisher("comm/deliveries", LinkState, queue_size=64)
+        self.pub_counts = rospy.Publisher("comm/counts", LinkCounts, queue_size=16, latch=True)
+        self._count(rospy.get_time())  # the zeros, latched
         self.pub_events = rospy.Publisher("comm/events", CommEvent, queue_size=16)
         self.pub_markers = rospy.Publisher("comm/link_markers", MarkerArray, queue_size=1, latch=True)
         self.inboxes = {name: rospy.Publisher(p.inbox.format(name=name), InfoPacket, queue_size=8)
@@ -224,7 +227,7 @@ class CommRelay:
                 raise PacketError(f"sender {msg.sender!r} on {name}'s outbox")
             packet = convert.packet_of(msg, self.p.limits, rospy.get_time())
         except PacketError as err:
-            self.counts["malformed"] += 1
+            self._count(rospy.get_time(), malformed=1)
             reason = reason_of(err)
             self.rejects.reject(msg.sender, reason, f"{topic} from {caller(msg)}: {reason}: {err}")
             rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, caller(msg),
@@ -280,8 +283,7 @@ class CommRelay:
 
     def _record(self, packet: Packet, receiver: str, link: Link, reason: str, t: float) -> None:
         delivered = link.connected and not reason
-        self.counts["delivered" if delivered else "dropped"] += 1
-        self.counts["lost"] += reason.startswith(LOST)
+        self._count(t, delivered=int(delivered), dropped=int(not delivered), lost=int(reason.startswith(LOST)))
         rospy.logdebug("comm_relay: %s packet %d %s -> %s%s", "delivered" if delivered else "dropped", packet.seq,
                        packet.sender, receiver, "" if delivered else f" ({reason})")
         self.pub_deliveries.publish(self._link_msg(packet.sender, receiver, delivered, link, t, reason))
@@ -293,6 +295,16 @@ class CommRelay:
                       "quality": None if math.isnan(link.quality) else link.quality}
             self.log.write(json.dumps(record) + "\n")
             self.log.flush()
+
+    def _count(self, t: float, **more: int) -> None:
+        """Adds to the running totals and publishes them (``comm/counts``)."""
+        with self.lock:  # published under the lock: the latched message is always the latest total
+            for key, n in more.items():
+                self.counts[key] += n
+            msg = LinkCounts(**self.counts)
+            msg.header.stamp = convert.stamp_of(t)
+            msg.header.frame_id = self.p.world_frame
+            self.pub_counts.publish(msg)
 
     def _link_msg(self, a: str, b: str, connected: bool, link: Link, t: float, reason: Optional[str] = None
                   ) -> LinkState:

@@ -45,9 +45,8 @@ from std_msgs.msg import Bool, String
 from bodyguards import core
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
-from bodyguards.graph.links import LOST
 from bodyguards.graph.sim_world import Navigation, SimWorld
-from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkState
+from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
@@ -201,7 +200,7 @@ class SimNode:
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
-        rospy.Subscriber("/comm/deliveries", LinkState, self.on_delivery, queue_size=1000)  # a count: drop none
+        rospy.Subscriber("/comm/counts", LinkCounts, self.on_counts, queue_size=4)
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
@@ -285,11 +284,10 @@ class SimNode:
             self.world.add_event(msg.header.stamp.to_sec() - self.clock_offset, msg.kind, agents,
                                  convert.xy(msg.position))
 
-    def on_delivery(self, msg: LinkState) -> None:
-        """A packet the relay delivered or dropped: lost ones count as lost exchanges."""
-        if msg.reason.startswith(LOST):
-            with self.lock:
-                self.world.sim.faults.lost_exchanges += 1
+    def on_counts(self, msg: LinkCounts) -> None:
+        """The relay's running totals: its lost delivery attempts are the lost exchanges."""
+        with self.lock:  # totals only grow; max() keeps a reordered older total from counting
+            self.world.sim.faults.lost_exchanges = max(self.world.sim.faults.lost_exchanges, msg.lost)
 
     # ---- the loop -----------------------------------------------------------------------
     def _apply_requests(self) -> None:
