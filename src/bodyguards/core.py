@@ -392,7 +392,11 @@ def segment_passable(
 
 
 def reveal(grid: GridMap, position: Point, sensor_range: float) -> np.ndarray:
-    """Cells a 360-degree sensor at ``position`` sees within ``sensor_range`` [m]."""
+    """Cells a 360-degree sensor at ``position`` sees within ``sensor_range`` [m].
+
+    The line-of-sight disc, plus every occupied cell in range beside a free cell in sight (the
+    face of a wall seen at a grazing angle, which the ray to the cell's centre would miss).
+    """
     cx, cy = grid.cell_of(position, "position")
     return _core.reveal(grid._grid, cx, cy, float(sensor_range))
 

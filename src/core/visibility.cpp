@@ -169,6 +169,27 @@ Mask losDisc(const GridView& grid, Cell center, const LosConfig& config) {
 Mask reveal(const GridView& grid, Cell center, double range) {
   Mask out(grid.size(), 0);
   addLosDisc(grid, center, range, out);
+  // Wall faces: an occupied cell in range next to a free cell in sight is seen too. The ray to
+  // its centre may cross its neighbours (a long wall at a grazing angle), yet a beam reaching the
+  // free cell beside it sees the face between them; cells behind the wall stay unseen.
+  const auto t = discTemplate(radiusInCells(grid, range, "range"));
+  const std::int8_t* data = grid.data();
+  const int occ = grid.occupiedThreshold();
+  const auto seenFree = [&](int x, int y) {
+    if (!grid.contains(x, y)) return false;
+    const std::size_t i = grid.index(x, y);
+    return out[i] == 1 && data[i] < occ;
+  };
+  std::vector<std::size_t> faces;
+  for (std::size_t k = 0; k < t->dx.size(); ++k) {
+    const int x = center.x + t->dx[k];
+    const int y = center.y + t->dy[k];
+    if (!grid.contains(x, y)) continue;
+    const std::size_t i = grid.index(x, y);
+    if (out[i] || data[i] < occ) continue;
+    if (seenFree(x + 1, y) || seenFree(x - 1, y) || seenFree(x, y + 1) || seenFree(x, y - 1)) faces.push_back(i);
+  }
+  for (const std::size_t i : faces) out[i] = 1;
   return out;
 }
 

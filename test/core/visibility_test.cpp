@@ -84,6 +84,25 @@ TEST(Reveal, SeesRoomButNotNextRoom) {
   EXPECT_FALSE(m[v.index(0, 0)]);  // the cell where two walls meet hides behind both
 }
 
+TEST(Reveal, SeesALongWallAtAGrazingAngleButNotBehindIt) {
+  const AsciiGrid g({
+      "....................",
+      "####################",
+      "....................",
+  });
+  const GridView v = g.view();
+  // The ray to (15, 1)'s centre enters the wall row at x = 8.5: the line of sight alone misses it.
+  LosConfig cfg;
+  cfg.radius = 20.0;
+  EXPECT_FALSE(losDisc(v, {1, 2}, cfg)[v.index(15, 1)]);
+  const Mask m = reveal(v, {1, 2}, 20.0);
+  for (int x = 0; x < 20; ++x) {
+    EXPECT_TRUE(m[v.index(x, 1)]) << "wall cell " << x;  // its face beside the free row is seen
+    EXPECT_FALSE(m[v.index(x, 0)]) << "cell " << x << " behind the wall";
+  }
+  EXPECT_FALSE(reveal(v, {1, 2}, 10.0)[v.index(15, 1)]);  // out of range
+}
+
 TEST(Scan, RangesReachTheFirstOccupiedCell) {
   const AsciiGrid g({
       "##########",

@@ -38,6 +38,8 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
                 MaskView restrict_to = {});
 
 /// @brief The cells visible from @p center within @p range [m]: the simulator's sensor footprint.
+/// The line-of-sight disc plus the wall faces beside it: an occupied cell in range that is a
+/// 4-neighbour of a free cell in sight (a wall seen at a grazing angle).
 Mask reveal(const GridView& grid, Cell center, double range);
 
 /// @brief Ranges [m] from world point (@p x, @p y) [m] along each beam angle [rad, world frame]
