@@ -57,6 +57,38 @@ def test_a_return_that_found_nobody_predicts_where_the_operator_went_once():
     assert not strategy._predict_replan(robot)  # one prediction per news: then the news is stale
 
 
+def test_a_robot_that_gave_up_on_a_clusters_representative_tries_the_rest_of_the_cluster():
+    """bench safety's mission 253: the one frontier cluster of the start's chamber had its
+    representative in a rock's shadow; giving up on it used to drop the whole cluster."""
+    from bodyguards.strategy.robot import BodyGuardsRobot
+
+    # The frontier: column 17 (x 8.75 m), y 0.25 .. 4.25 m; far from the operator (where the
+    # robot is, without news), so the robot heads for representatives.
+    world = ascii_grid(["..................??"] * 9, resolution=0.5)
+    params = MissionParams(goal=(9.75, 2.25), robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
+                           detection_range=3.0, comm_range=5.0, replan_period=2.0)
+    knowledge = Knowledge.unknown_like(world)
+    knowledge.observe(world, world.data >= 0, 0.0, world.data >= 0)
+    robot = AgentView("robot_0", 0, (0.25, 0.25), knowledge, params)
+    strategy = BodyGuardsRobot()
+    first = strategy._explore(0.0, robot)
+    assert first.mode == "explore"
+    robot.memory["given_up"] = [first.target]
+    again = strategy._explore(1.0, robot)
+    assert again.mode == "explore" and again.target[0] == pytest.approx(8.75)  # the same cluster
+    assert abs(again.target[1] - first.target[1]) > 0.75  # beyond the cell given up and its neighbours
+    robot.memory["given_up"] = [(8.75, 0.25 + 0.5 * k) for k in range(9)]
+    assert strategy._explore(2.0, robot).mode == "idle"  # every cell given up: nothing left
+
+
+def test_bench_safety_mission_253_is_no_longer_a_timeout():
+    from bodyguards.bench.safety_bench import mission_world, safety_task
+    from bodyguards.world.generate_mission import team_size
+
+    row = safety_task(mission_world(253), "bodyguards", team_size(253), 253)
+    assert row["status"] == "reached" and row["safety_violations"] == 0
+
+
 def test_bench_safety_mission_15_is_no_longer_a_timeout():
     """Both robots' returns found nobody, marked the news stale and never came back."""
     from bodyguards.bench.safety_bench import mission_world, safety_task

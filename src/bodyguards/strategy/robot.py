@@ -109,6 +109,21 @@ def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point
     return float(centers[k, 0]), float(centers[k, 1])
 
 
+def _nearest_cell_away(grid: core.GridMap, frontier: core.Frontier, point: core.Point,
+                       avoid: Sequence[core.Point], radius: float) -> Optional[core.Point]:
+    """The centre of ``frontier``'s cell nearest to ``point`` [m] farther than ``radius`` [m]
+    from every point of ``avoid``; None if there is none."""
+    centers = grid.centers_of(frontier.cells)
+    if len(avoid):
+        a = np.asarray(avoid, dtype=float)
+        gaps = np.hypot(centers[:, None, 0] - a[None, :, 0], centers[:, None, 1] - a[None, :, 1])
+        centers = centers[(gaps > radius).all(axis=1)]
+    if not len(centers):
+        return None
+    k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
+    return float(centers[k, 0]), float(centers[k, 1])
+
+
 def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
     """The operator's estimated position, remaining path and the time it reaches its target [s].
 
@@ -264,8 +279,10 @@ class BodyGuardsRobot:
                  if plan.target is not None and plan.mode == "explore" and _index(name) < robot.index
                  and t - heard <= p.peer_plan_timeout]
 
+        given_up_radius = 1.5 * nav.resolution  # the same or the next cell
+
         def given_up_on(point: core.Point) -> bool:
-            return any(math.dist(point, q) <= 1.5 * nav.resolution for q in given_up)  # same or next cell
+            return any(math.dist(point, q) <= given_up_radius for q in given_up)
 
         best = None
         best_cost = math.inf
@@ -280,7 +297,13 @@ class BodyGuardsRobot:
             # has given up on that one; then for the representative, like any other frontier.
             close = math.dist(near, operator_position) <= p.risk_range + 1.0 and not given_up_on(near)
             if given_up_on(rep) and not close:
-                continue
+                # The representative stays unseen from where the robot got to (a shadow behind a
+                # rock, say), but the rest of the cluster may hold the way on: try its cell
+                # nearest the robot that it has not given up on.
+                other = _nearest_cell_away(targets, c.frontier, robot.position, given_up, given_up_radius)
+                if other is None:
+                    continue
+                pinned[id(c)] = other
             cost = c.cost if math.isfinite(c.cost) else p.weights.w1 * c.robot_distance + 1e6
             if close:
                 # Its potential risk zone reaches the operator and pins it down: clear the
