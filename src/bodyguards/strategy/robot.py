@@ -102,17 +102,10 @@ def _index(name: str) -> int:
     return int(tail) if tail.isdigit() else 1 << 30
 
 
-def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> core.Point:
-    """The centre of ``frontier``'s cell nearest to ``point`` [m]."""
-    centers = grid.centers_of(frontier.cells)
-    k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
-    return float(centers[k, 0]), float(centers[k, 1])
-
-
-def _nearest_cell_away(grid: core.GridMap, frontier: core.Frontier, point: core.Point,
-                       avoid: Sequence[core.Point], radius: float) -> Optional[core.Point]:
-    """The centre of ``frontier``'s cell nearest to ``point`` [m] farther than ``radius`` [m]
-    from every point of ``avoid``; None if there is none."""
+def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point,
+                  avoid: Sequence[core.Point] = (), radius: float = 0.0) -> Optional[core.Point]:
+    """The centre of ``frontier``'s cell nearest to ``point`` [m], of those farther than
+    ``radius`` [m] from every point of ``avoid``; None if there is none."""
     centers = grid.centers_of(frontier.cells)
     if len(avoid):
         a = np.asarray(avoid, dtype=float)
@@ -300,7 +293,7 @@ class BodyGuardsRobot:
                 # The representative stays unseen from where the robot got to (a shadow behind a
                 # rock, say), but the rest of the cluster may hold the way on: try its cell
                 # nearest the robot that it has not given up on.
-                other = _nearest_cell_away(targets, c.frontier, robot.position, given_up, given_up_radius)
+                other = _nearest_cell(targets, c.frontier, robot.position, given_up, given_up_radius)
                 if other is None:
                     continue
                 pinned[id(c)] = other
