@@ -180,16 +180,15 @@ Mask reveal(const GridView& grid, Cell center, double range) {
     const std::size_t i = grid.index(x, y);
     return out[i] == 1 && data[i] < occ;
   };
-  std::vector<std::size_t> faces;
+  // Marking a face at once is safe: faces are occupied, and only free cells make a face.
   for (std::size_t k = 0; k < t->dx.size(); ++k) {
     const int x = center.x + t->dx[k];
     const int y = center.y + t->dy[k];
     if (!grid.contains(x, y)) continue;
     const std::size_t i = grid.index(x, y);
     if (out[i] || data[i] < occ) continue;
-    if (seenFree(x + 1, y) || seenFree(x - 1, y) || seenFree(x, y + 1) || seenFree(x, y - 1)) faces.push_back(i);
+    if (seenFree(x + 1, y) || seenFree(x - 1, y) || seenFree(x, y + 1) || seenFree(x, y - 1)) out[i] = 1;
   }
-  for (const std::size_t i : faces) out[i] = 1;
   return out;
 }
 
