@@ -18,6 +18,7 @@ import tf2_ros
 from bodyguards.msg import Adversary, InfoPacket, LinkCounts, LinkState
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TransformStamped
+from platform_rostest import wait_until
 
 FRAMES = {"robot_0": (1.0, 0.4, 0.0), "robot_1": (2.0, -0.4, math.pi / 2)}  # x, y, yaw in world
 RES = 0.2
@@ -108,13 +109,12 @@ class RelayHarness(unittest.TestCase):
 
     def totals(self, until=lambda c: True, wait=5.0):
         """The relay's latest running totals (``/comm/counts``), waiting up to ``wait`` s for ``until``."""
-        deadline = time.monotonic() + wait
-        while True:
+        def latest():
             with self.lock:
-                latest = self.counts[-1] if self.counts else None
-            if (latest is not None and until(latest)) or time.monotonic() > deadline:
-                return latest
-            time.sleep(0.05)
+                return self.counts[-1] if self.counts else None
+
+        wait_until(lambda: latest() is not None and until(latest()), wait)
+        return latest()
 
     def send_and_wait(self, seq, sender="robot_0", wait=3.0, msg=None):
         """Publishes a packet; returns (delivered message or None, the relay's record or None)."""

@@ -23,7 +23,7 @@ from mission_end import MissionEnd
 from nav_msgs.msg import Odometry
 
 TIME_OFFSET_S = 1.0  # sim_node: ROS time = mission time + 1 s
-IN_FLIGHT_S = 1.0  # simulated time a /comm/deliveries message may take to reach sim_node
+IN_FLIGHT_S = 1.0  # simulated time the relay's latest /comm/counts may take to reach sim_node
 
 
 class SimFaultsTest(unittest.TestCase):
