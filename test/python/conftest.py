@@ -5,6 +5,8 @@ The first string is row 0, the row at the map origin.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from bodyguards import core
@@ -16,3 +18,14 @@ def ascii_grid(rows: list[str], resolution: float = 1.0, origin=(0.0, 0.0)) -> c
     """A GridMap from text rows."""
     data = np.array([[_VALUES[c] for c in row] for row in rows], dtype=np.int8)
     return core.GridMap(data, resolution, origin)
+
+
+def long_tiny_rooms():
+    """worlds/tiny_rooms.yaml with adversaries detected only within 3 m: the mission lasts long
+    enough for a ring to give up on a failed robot (with 8 m detection the operator is there first)."""
+    import dataclasses
+
+    from bodyguards.world import load_mission
+
+    return dataclasses.replace(load_mission(Path(__file__).resolve().parents[2] / "worlds" / "tiny_rooms.yaml"),
+                               detection_range=3.0)

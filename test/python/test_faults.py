@@ -18,6 +18,7 @@ from bodyguards.sim.runner import build_simulation
 from bodyguards.sim.strategy_api import Plan
 from bodyguards.world import WorldError, load_mission, mission_summary
 from bodyguards.world.faults import FaultSpec, RobotFailure, parse_failure
+from conftest import long_tiny_rooms
 from test_sim_rules import CORRIDOR, _params
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
@@ -271,7 +272,7 @@ def test_ring_neighbours_give_up_on_a_failed_robot_and_the_ring_carries_on():
     from bodyguards.strategy.robot import RobotParams
 
     timeout = RobotParams().meeting_timeout
-    sim = build_simulation(load_mission(WORLDS / "tiny_rooms.yaml"), METHODS["bodyguards-ring"](), seed=0, robots=3,
+    sim = build_simulation(long_tiny_rooms(), METHODS["bodyguards-ring"](), seed=0, robots=3,
                            faults=FaultSpec((RobotFailure(1, 40.0),), packet_loss=0.2))
     held = {}  # survivor -> [(t, appointment time with robot_1 or None)]
     others = []  # (t, robot_0 has an appointment with robot_2)
@@ -309,3 +310,4 @@ def test_failure_lists_and_overrides_are_the_cli_and_the_graph_nodes_one_rule():
     assert with_overrides(mission, failures=()).failures == ()
     with pytest.raises(ValueError, match="packet_loss"):
         with_overrides(mission, packet_loss=1.5)
+

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -222,6 +223,7 @@ def test_a_shortcut_the_operator_does_not_know_is_worth_a_return():
 def test_a_robot_that_knows_nothing_new_does_not_return():
     decision = decide((10.5, 3.5), [(x + 0.5, 3.5) for x in range(11, 18)], robot=operator_map())
     assert not decision.should_return
+    assert not decision.news_moves  # the operator would stay at p_g-hat all the same
     assert decision.best is not None
     assert decision.best.objective >= decision.baseline - PARAMS.margin
     # The baseline: the walk to p_g-hat, then its estimate through the unknown east end.
@@ -276,10 +278,47 @@ def test_the_decision_is_deterministic():
 
 def test_a_waiting_operator_is_met_where_it_stands():
     position, path = in_room()
-    decision = decide(position, path, operator_path=[])
+    decision = decide(position, path, operator_path=[], v_r=0.5)
     assert decision.best.meeting_point == OPERATOR
     assert decision.best.meeting_time == pytest.approx(T + robot_travel(decision.best, position, path, robot_map())
-                                                       / 2.0)
+                                                       / 0.5)
+    assert decision.should_return
+    # It leaves the plan before its end: the operator would wait for the rest of it.
+    assert decision.leaves_plan
+    assert decision.best.objective < decision.baseline - PARAMS.margin
+
+
+def test_the_baseline_is_finishing_the_plan_then_meeting_at_the_temporary_goal():
+    position, path = in_room()
+    decision = decide(position, path, v_r=0.5)
+    arrival = T + arc_to([OPERATOR, *OPERATOR_PATH], TEMPORARY_GOAL) / V_H
+    field = core.distance_field(robot_map(), TEMPORARY_GOAL, core.Traversal.UNKNOWN_FREE)
+    cx, cy = robot_map().cell_of(path[-1])
+    plan_arc = sum(math.dist(a, b) for a, b in zip([position, *path][:-1], path))
+    back = T + (plan_arc + float(field[cy, cx])) / 0.5
+    # The operator waits at p_g-hat for the robot, then goes on with its news (chi_after).
+    assert back > arrival
+    assert decision.baseline > back
+    assert decision.best.objective <= decision.baseline
+
+
+def test_a_fast_robot_finishes_its_plan_before_an_operator_that_waits_briefly():
+    # The robot would be back 4 s later than if it left now: within the margin, it maps on.
+    position, path = in_room()
+    decision = decide(position, path, operator_path=[], v_r=2.0)
+    assert decision.news_moves
+    assert not decision.leaves_plan
+    assert decision.best.robot_index == len(path)
+    assert not decision.should_return
+
+
+def test_a_fast_robot_maps_on_and_still_catches_the_operator_on_its_way():
+    # Finishing the plan and then meeting the operator half-way beats meeting it at p_g-hat.
+    position, path = in_room()
+    decision = decide(position, path, v_r=4.0)
+    assert decision.best.robot_index == len(path)
+    assert decision.best.meeting_point != TEMPORARY_GOAL
+    assert decision.best.wait_time == 0.0
     assert decision.should_return
 
 
@@ -290,10 +329,20 @@ def test_one_meeting_candidate_is_the_temporary_goal():
     assert decision.lp_solves <= PARAMS.max_robot_candidates
 
 
-def test_ties_go_to_the_earlier_robot_waypoint():
+def test_ties_go_to_the_later_departure():
     position = (10.5, 6.5)
     decision = decide(position, [position, position])  # the last waypoint is where the robot stands
-    assert decision.best.robot_index == 0
+    assert decision.best.robot_index == 2
+
+
+def test_equally_good_plans_leave_as_late_as_possible():
+    position, path = in_room()
+    for v_r in (0.5, 1.0, 2.0):
+        first = decide(position, path, v_r=v_r)
+        later = dataclasses.replace(PARAMS, margin=0.0)
+        strict = decide(position, path, v_r=v_r, params=later)
+        assert first.best.objective <= strict.best.objective + PARAMS.margin
+        assert first.best.robot_index >= strict.best.robot_index
 
 
 def test_a_trapped_robot_has_no_plan():

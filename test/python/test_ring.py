@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from bodyguards.strategy.ring import is_predecessor, meeting_point, plan_ring_meeting, ring_neighbours
-from conftest import ascii_grid
+from conftest import ascii_grid, long_tiny_rooms
 
 HALL = ascii_grid(["#" * 22, "#" + "." * 20 + "#", "#" * 22])
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
@@ -229,11 +229,10 @@ def test_a_four_robot_ring_closes_around_a_robot_that_fails():
     from bodyguards.sim.command import METHODS
     from bodyguards.sim.runner import build_simulation
     from bodyguards.strategy.robot import RobotParams
-    from bodyguards.world import load_mission
     from bodyguards.world.faults import FaultSpec, RobotFailure
 
     failure, timeout = 20.0, RobotParams().meeting_timeout
-    sim = build_simulation(load_mission(WORLDS / "tiny_rooms.yaml"), METHODS["bodyguards-ring"](), seed=0, robots=4,
+    sim = build_simulation(long_tiny_rooms(), METHODS["bodyguards-ring"](), seed=0, robots=4,
                            faults=FaultSpec(failures=(RobotFailure(1, failure),)))
     gone_at = {}    # survivor -> when it first marked robot_1 gone
     closed_at = {}  # survivor -> when it first held an appointment with the other side of the gap
@@ -250,3 +249,4 @@ def test_a_four_robot_ring_closes_around_a_robot_that_fails():
     assert set(gone_at) == {"robot_0", "robot_2"} and min(gone_at.values()) >= failure + timeout
     # With a fixed ring 0 and 2 are never neighbours; here they plan meetings with each other.
     assert set(closed_at) == {"robot_0", "robot_2"} and min(closed_at.values()) > failure
+

@@ -61,7 +61,7 @@ def test_valid_mission_with_defaults(tmp_path):
     assert mission.adversaries[0].to_core() == core.Adversary((10.0, 5.0), 3.0)
     assert mission.robots == 3
     assert (mission.robot_speed, mission.turn_rate, mission.operator_speed) == (0.8, 1.5, 0.3)
-    assert (mission.sensor_range, mission.detection_range, mission.comm_range) == (8.0, 3.0, 5.0)
+    assert (mission.sensor_range, mission.detection_range, mission.comm_range) == (8.0, 8.0, 5.0)
     assert (mission.replan_period, mission.time_limit, mission.start_poses) == (2.0, 3600.0, ())
     with pytest.raises(AttributeError):
         mission.robots = 4  # frozen

@@ -3,23 +3,29 @@
 Every method runs every world with each team size (Case1: 1 robot, Case2: 2 robots) and every
 seed. ``DIR/runs.csv`` holds one row per run (resumable); ``DIR/table1.md`` is laid out like
 Table I: find time, reach time and operator distance per case (mean over successful runs, ``--``
-where none succeeded), plus success and safety-violation columns, best per scenario in bold.
+where none succeeded), plus success and safety-violation columns, best per scenario in bold. A
+second table tells the methods apart on paired seeds (:func:`statistics_markdown`).
 """
 
 from __future__ import annotations
 
+import json
+import math
 import statistics
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from bodyguards.bench.paired import paired_difference
 from bodyguards.bench.runs import is_success, row_key, world_label
 from bodyguards.bench.runs_csv import RunsFile
 from bodyguards.bench.sweep import RunSpec, format_report, plural, sweep_command, sweep_status
 
-TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "ttc", "nprz")
-DISPLAY_NAMES = {"bodyguards": "Ours", "tare": "TARE", "poi": "POI", "fsmp": "FSMP", "etc": "ETC", "ttc": "TTC",
-                 "nprz": "N-PRZ"}
+TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "etc-literal", "ttc", "nprz")
+DISPLAY_NAMES = {"bodyguards": "Ours", "tare": "TARE", "poi": "POI", "fsmp": "FSMP", "etc": "ETC",
+                 "etc-literal": "ETC-literal", "ttc": "TTC", "nprz": "N-PRZ"}
+REFERENCE_METHOD = "bodyguards"  # paired differences are taken to this method
+STALL_S = 120.0  # a run stalls when the operator once stood still this long short of the goal [s]
 # (summary field, column title, digits): means over successful runs, smaller is better.
 METRICS = (("find_time_s", "Find T. (s)", 0), ("reach_time_s", "Reach T. (s)", 0),
            ("operator_distance_m", "Op. Dist. (m)", 0))
@@ -91,6 +97,93 @@ def table1_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec])
     return "\n".join(lines) + "\n"
 
 
+def statistics_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec]) -> str:
+    """Per world, team size and method: what it takes to tell the methods apart.
+
+    Runs, successes, mean violations per run, mean and median reach time (successful runs), the
+    paired difference of reach time to BodyGuards with its bootstrap 95 % interval (seeds both
+    succeeded on), the stall rate (runs in which the operator once stood still over
+    :data:`STALL_S` short of the goal), the operator's distance over the shortest safe path
+    (mean ratio, successful runs), the mean find time, and the share of return events the
+    return optimisation triggered.
+    """
+    wanted = {spec.key() for spec in specs}
+    groups: Dict[Tuple[str, str, int], List[Mapping[str, Any]]] = {}
+    for row in rows:
+        key = row_key(row)
+        if key in wanted:
+            groups.setdefault(key[:3], []).append(row)
+    worlds = _unique(world_label(spec.world) for spec in specs)
+    methods = _unique(spec.method for spec in specs)
+    teams = sorted({spec.robots for spec in specs})
+    header = ["World", "Robots", "Method", "Runs", "Success", "Viol.", "Reach mean (s)", "Reach median (s)",
+              f"Δ reach vs {DISPLAY_NAMES[REFERENCE_METHOD]} [95 % CI] (pairs)", "Stall rate",
+              "Op. dist. / shortest", "Find mean (s)", "Returns by optimisation"]
+    lines = ["## Paired statistics", "", "| " + " | ".join(header) + " |",
+             "|" + "|".join(["---"] * 3 + ["---:"] * (len(header) - 3)) + "|"]
+    for world in worlds:
+        for r in teams:
+            reference = _reach_by_seed(groups.get((world, REFERENCE_METHOD, r), []))
+            for method in methods:
+                group = groups.get((world, method, r), [])
+                lines.append("| " + " | ".join([world, str(r), DISPLAY_NAMES.get(method, method)]
+                                               + _statistics_cells(group, method, reference)) + " |")
+    lines += ["", f"Δ: mean over seeds both reached of (method − {DISPLAY_NAMES[REFERENCE_METHOD]}) reach time, "
+              "percentile bootstrap 95 % interval; negative is faster than "
+              f"{DISPLAY_NAMES[REFERENCE_METHOD]}. Stall: the operator stood still over {STALL_S:.0f} s at once. "
+              "Returns by optimisation: return events the return optimisation sent a robot to, of all "
+              "return events (the rest: other rules, or robots that came by)."]
+    return "\n".join(lines) + "\n"
+
+
+def _reach_by_seed(rows: Sequence[Mapping[str, Any]]) -> Dict[int, float]:
+    return {int(row["seed"]): float(row["reach_time_s"]) for row in rows
+            if is_success(row) and row.get("reach_time_s") is not None}
+
+
+def _statistics_cells(rows: Sequence[Mapping[str, Any]], method: str, reference: Mapping[int, float]) -> List[str]:
+    if not rows:
+        return ["0"] + ["--"] * 9
+    good = [row for row in rows if is_success(row)]
+    reach = [float(row["reach_time_s"]) for row in good if row.get("reach_time_s") is not None]
+    violations = statistics.fmean(float(row.get("safety_violations") or 0) for row in rows)
+    difference = None if method == REFERENCE_METHOD else paired_difference(_reach_by_seed(rows), reference)
+    stalls = sum(1 for row in rows if _number(row.get("longest_stall_s")) > STALL_S)
+    ratios = [_number(row.get("operator_distance_m")) / _number(row.get("shortest_safe_path_m")) for row in good
+              if _number(row.get("shortest_safe_path_m")) > 0]
+    finds = [_number(row.get("find_time_s")) for row in good if row.get("find_time_s") is not None]
+    by_rule = [_rules(row.get("return_events_by_rule")) for row in rows]
+    total = sum(sum(rules.values()) for rules in by_rule)
+    optimised = sum(rules.get("optimisation", 0) for rules in by_rule)
+    return [
+        str(len(rows)), f"{len(good)}/{len(rows)}", f"{violations:.1f}",
+        _fmt(statistics.fmean(reach) if reach else None, 0), _fmt(statistics.median(reach) if reach else None, 0),
+        "--" if difference is None else f"{difference.format()} ({difference.pairs})",
+        f"{stalls / len(rows):.0%}", _fmt(statistics.fmean(ratios) if ratios else None, 2),
+        _fmt(statistics.fmean(finds) if finds else None, 0),
+        f"{optimised / total:.0%} of {total}" if total else "--",
+    ]
+
+
+def _number(value: Any) -> float:
+    """A CSV cell as a float (nan when empty or not a number)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _rules(value: Any) -> Dict[str, int]:
+    """``return_events_by_rule`` of a row: a dict, or its JSON text in ``runs.csv``."""
+    if isinstance(value, dict):
+        return value
+    try:
+        parsed = json.loads(value) if value else {}
+    except (TypeError, ValueError):
+        return {}
+    return parsed if isinstance(parsed, dict) else {}
+
+
 def _unique(items) -> List:
     return list(dict.fromkeys(items))
 
@@ -141,7 +234,8 @@ def main(args) -> int:
     report = sweep_command(specs, runs, args.workers, args.scheduler)
     if report is None:
         return 1
-    table = table1_markdown(runs.load(), specs)
+    loaded = runs.load()
+    table = table1_markdown(loaded, specs) + "\n" + statistics_markdown(loaded, specs)
     out.mkdir(parents=True, exist_ok=True)
     (out / "table1.md").write_text(table)
     print(table)

@@ -37,12 +37,18 @@ class Agent:
 
 @dataclass(frozen=True)
 class Event:
-    """A communication event: who, where, when; kind "meeting" (robots) or "return" (operator)."""
+    """A communication event: who, where, when; kind "meeting" (robots) or "return" (operator).
+
+    ``rule`` says why a robot met the operator: the rule that sent it back
+    (``memory["return_rule"]``: "optimisation", "news", "timer"), or "contact" when it was not
+    on its way back (it came by while exploring, or at the start).
+    """
 
     time: float
     kind: str
     agents: Tuple[str, str]
     position: core.Point
+    rule: str = ""
 
 
 @dataclass
@@ -113,6 +119,7 @@ class Simulation:
         self.estimates: List[Tuple[float, float]] = []
         self._next_history = 0.0
         self._resting_since: Optional[float] = None  # the operator has not moved since [s]
+        self.longest_rest = 0.0  # the operator's longest time at rest short of the goal [s]
 
     # ---- sensing and communication -------------------------------------------------
     def _sense(self, robot: Agent) -> None:
@@ -170,11 +177,19 @@ class Simulation:
         operator_involved = b is self.operator
         if new_event:
             kind = "return" if operator_involved else "meeting"
-            self.events.append(Event(self.t, kind, key, a.view.position))
+            rule = ""
+            if operator_involved:
+                returning = a.view.plan.mode in ("return", "wait")
+                rule = a.view.memory.get("return_rule", "contact") if returning else "contact"
+            self.events.append(Event(self.t, kind, key, a.view.position, rule))
         if operator_involved:
             changed = b.view.knowledge.merge_from(a.view.knowledge)  # the operator learns only from robots
             a.view.knowledge.merge_from(b.view.knowledge)
             a.view.last_operator_contact = self.t
+            # What the operator now holds, before the robot senses more: the robot's next plan
+            # may come a step or more later.
+            a.view.shared_version = a.view.knowledge.version
+            a.view.shared_view = a.view.knowledge.risk_view()
             a.view.operator_news = OperatorNews(self.t, b.view.position, b.view.plan)
             if changed:
                 b.next_plan = self.t  # new information: replan now
@@ -285,6 +300,8 @@ class Simulation:
         """
         moved = math.dist(operator_before, self.operator.view.position) > 1e-9
         self._resting_since = None if moved else (self.t if self._resting_since is None else self._resting_since)
+        if self._resting_since is not None:
+            self.longest_rest = max(self.longest_rest, self.t - self._resting_since)
         if self.config.end_on_violation and self.safety.report.violations:
             self.status = "violated"
         elif math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
@@ -352,9 +369,14 @@ class Simulation:
 
     def goal_safely_reachable(self) -> bool:
         """Whether any path from the operator's start to the goal avoids every true risk region."""
-        field = core.distance_field(self.truth, self.operator.view.position, blocked=self.safety.risk_mask)
+        return math.isfinite(self.shortest_safe_path(self.operator.view.position))
+
+    def shortest_safe_path(self, start: Optional[core.Point] = None) -> float:
+        """Length [m] of the shortest path on the ground truth from ``start`` (default: the
+        mission's start) to the goal that avoids every true risk region; inf if none."""
+        field = core.distance_field(self.truth, start or self.start, blocked=self.safety.risk_mask)
         gx, gy = self.truth.cell_of(self.params.goal)
-        return bool(np.isfinite(field[gy, gx]))
+        return float(field[gy, gx])
 
     def run(self, progress: Optional[Callable[[float], None]] = None) -> str:
         """Runs to the end; returns the status ("reached", "unreachable", "stranded", "timeout" or "violated")."""

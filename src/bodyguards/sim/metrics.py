@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections import Counter
 from typing import Dict
 
 import numpy as np
@@ -26,6 +27,7 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
     explored_free = int(np.count_nonzero(known_any & truth.known_free()))
     report = sim.safety.report
     clearance = report.min_clearance_m
+    shortest = sim.shortest_safe_path()
     return {
         "status": sim.status or "interrupted",
         # The escort is complete when the operator reaches p_G safely (eq:safety all along).
@@ -35,8 +37,14 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
         "find_time_s": sim.find_time,
         "reach_time_s": sim.reach_time,
         "operator_distance_m": sim.operator.distance,
+        "shortest_safe_path_m": shortest if math.isfinite(shortest) else None,
+        # The operator's longest stand-still short of the goal (waiting for news) [s].
+        "longest_stall_s": sim.longest_rest,
         "robot_distance_m": [r.distance for r in sim.robots],
         "return_events": sum(1 for e in sim.events if e.kind == "return"),
+        # Why the robots came: "optimisation", "news" (a waiting operator), "timer" (TTC) or
+        # "contact" (a robot that was not on its way back, e.g. at the start).
+        "return_events_by_rule": dict(sorted(Counter(e.rule for e in sim.events if e.kind == "return").items())),
         "meeting_events": sum(1 for e in sim.events if e.kind == "meeting"),
         "explored_area_m2": float(np.count_nonzero(known_any)) * cell_area,
         "explored_fraction": explored_free / free_truth if free_truth else 0.0,

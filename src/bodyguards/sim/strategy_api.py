@@ -77,6 +77,10 @@ class AgentView:
         plan: the plan it is following.
         operator_news: a robot's latest news of the operator (None before any).
         last_operator_contact: time of the robot's last exchange with the operator [s].
+        shared_version: ``knowledge.version`` right after that exchange (-1: not recorded).
+        shared_view: ``knowledge.risk_view()`` right after that exchange: what the operator
+            holds of the robot's map (None: not recorded; strategies then take the map as it
+            is when they first plan after the exchange).
         peer_plans: the latest plan heard from each other robot, with its time, by name.
         peers: the latest news of each other robot (position, plan, appointments), by name.
         contacts: the agents in contact right now.
@@ -94,6 +98,8 @@ class AgentView:
     plan: Plan = Plan()
     operator_news: Optional[OperatorNews] = None
     last_operator_contact: float = 0.0
+    shared_version: int = -1
+    shared_view: Optional[core.GridMap] = None
     peer_plans: Dict[str, Tuple[float, Plan]] = field(default_factory=dict)
     peers: Dict[str, PeerNews] = field(default_factory=dict)
     contacts: Set[str] = field(default_factory=set)

@@ -6,7 +6,15 @@ The robot searches candidate pairs ``(p'_r, p_com)``: a waypoint ``p'_r`` of its
 (``subeq:t_com-1``..``subeq:com-time``) gives the earliest meeting time, and the pair's
 objective is the operator's estimated arrival time at the target ``p_G`` once it holds the
 robot's map and adversaries (``chi`` of ``def:via-distance`` on ``M-bar'_h``, via the
-temporary goal ``p'_g`` of ``subeq:p_g``). The best pair is compared with not returning at all.
+temporary goal ``p'_g`` of ``subeq:p_g``).
+
+Not returning is priced as what it is (an extension, see the README): the operator walks to its
+temporary goal and waits there (``subeq:com-time``) until the robot has finished its plan and
+come back; that is the candidate ``p'_r`` = the plan's last waypoint, ``p_com = p_g-hat``. So the
+choice is *when* to leave the plan. Candidates within ``margin`` of the best count as equally
+good, and of those the robot takes the latest departure (it maps on until then), then the
+latest meeting point. A return pays only when the robot's map would move the operator on from
+its temporary goal; otherwise it would stand there all the same.
 
 Meeting a point needs no clock: the operator, who knows nothing of the meeting, follows its
 plan at ``v_h`` and may only wait at its temporary goal ``p_g-hat`` (``subeq:com-time``).
@@ -49,7 +57,8 @@ class ReturnParams:
             waypoint included, >= 2.
         max_meeting_candidates: most candidates ``p_com``, the operator's temporary goal
             included, >= 1.
-        margin: a return must beat not returning by this much [s], >= 0.
+        margin: candidates this close to the best objective are equally good; of those the
+            latest departure wins [s], >= 0.
         potential_zones: the operator's safe maps have potential risk zones (off for the
             N-PRZ baseline, whose operator ignores them).
     """
@@ -117,21 +126,30 @@ class ReturnDecision:
 
     Attributes:
         best: the best plan; None when no candidate pair is feasible with a finite objective.
-        baseline: the operator's estimated arrival time at ``p_G`` without a return [s]; inf
-            when, by its own map, the operator cannot reach it.
+        baseline: the operator's estimated arrival time at ``p_G`` when the robot first finishes
+            its plan, then meets the operator at its temporary goal [s]; inf when that cannot be.
         lp_solves: LPs solved.
         margin: the margin the decision used [s].
+        news_moves: the robot's map would move the operator on from its temporary goal
+            (``eq:temporary-h-goal`` on ``M-bar'_h`` gives another goal).
+        leaves_plan: the best plan leaves the robot's plan before its end (or the plan is empty).
     """
 
     best: Optional[ReturnPlan]
     baseline: float
     lp_solves: int
     margin: float
+    news_moves: bool = True
+    leaves_plan: bool = True
 
     @property
     def should_return(self) -> bool:
-        """True when the best return beats not returning by more than ``margin``."""
-        return self.best is not None and self.best.objective < self.baseline - self.margin
+        """True when the robot's news moves the operator and the best plan is not ``baseline``'s:
+        it leaves the plan before its end, or meets the operator sooner than at ``p_g-hat``
+        after it (by more than ``margin``)."""
+        if self.best is None or not self.news_moves:
+            return False
+        return self.leaves_plan or self.best.objective < self.baseline - self.margin
 
 
 def _is_real(value: object) -> bool:
@@ -276,14 +294,30 @@ class _Estimate:
 
     def chi(self, point: Point) -> float:
         """The operator's estimated distance [m] from ``point`` to ``p_G`` (inf if none)."""
+        return self.best(point)[1]
+
+    def best(self, point: Point) -> Tuple[Optional[Tuple[int, int]], float]:
+        """``eq:temporary-h-goal`` from ``point``: the goal's cell or the best frontier's, and ``chi`` [m]."""
         d = core.distance_field(self.safe, point)
         if self.goal_free:
             direct = d[self.goal_cell[1], self.goal_cell[0]]
             if math.isfinite(direct):
-                return float(direct)
+                return self.goal_cell, float(direct)
         if self.rows.size == 0:
-            return math.inf
-        return float(np.min(d[self.rows, self.cols] + self.goal_via))
+            return None, math.inf
+        via = d[self.rows, self.cols] + self.goal_via
+        k = int(np.argmin(via))
+        if not math.isfinite(via[k]):
+            return None, math.inf
+        return (int(self.cols[k]), int(self.rows[k])), float(via[k])
+
+    def moves_from(self, point: Point) -> bool:
+        """True when an operator standing at ``point`` would head for somewhere else."""
+        cell, _ = self.best(point)
+        if cell is None:
+            return False
+        px, py = self.safe.cell_of(point, "operator_path")
+        return max(abs(cell[0] - px), abs(cell[1] - py)) > 1
 
 
 def _estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal: Point,
@@ -392,8 +426,10 @@ def optimize_return(
     holes filled first). ``chi_after(p)`` is the operator's estimated distance from ``p`` to
     ``p_G`` on ``M-bar'_h``: the known-free distance when ``p_G`` is known free and reachable,
     else ``min_f d(p, f) + g(f, p_G)`` over its frontiers (``def:via-distance``,
-    ``eq:temporary-h-goal``). Without a return the operator walks its plan to ``p_g-hat`` and
-    goes on by ``chi_before``, the same quantity on its current ``M-bar_h``.
+    ``eq:temporary-h-goal``). The operator cannot go past ``p_g-hat`` without news: it waits
+    there. So not returning now means the robot finishes its plan and meets the operator at
+    ``p_g-hat`` then (``baseline``, the candidate of the plan's last waypoint); the decision is
+    whether leaving the plan earlier makes the operator arrive sooner.
 
     Candidates ``p_com`` lie every ``params.spacing`` metres along the operator plan (at most
     ``params.max_meeting_candidates``, ``p_g-hat`` always among them; only there may the operator
@@ -401,8 +437,12 @@ def optimize_return(
     ``params.spacing`` metres of its plan (at most ``params.max_robot_candidates``, the last
     waypoint always among them). The robot's travel is its plan's arc to ``p'_r`` plus the
     unknown-as-free distance on ``robot_nav`` from ``p'_r`` to ``p_com``. Pairs with infinite
-    travel or infinite ``chi_after(p_com)`` are skipped without an LP. Ties go to the earlier
-    ``p'_r``, then the earlier ``p_com``.
+    travel or infinite ``chi_after(p_com)`` are skipped without an LP. Pairs within
+    ``params.margin`` of the best objective are equally good: the latest ``p'_r`` wins, then the
+    latest ``p_com``. The robot should return (``should_return``, following ``eq:robot-plan``'s
+    HybPlan) when its map would move the operator on from ``p_g-hat`` and that plan is not the
+    baseline: its ``p'_r`` is before the plan's last waypoint (or the plan is empty), or it
+    beats the baseline by more than ``margin``.
 
     Args:
         t: current time [s].
@@ -438,20 +478,21 @@ def optimize_return(
     operator_pts = _polyline(operator_position, operator_path, "operator_path")
     merged = merge_maps(operator_view, robot_view)
 
-    before = _estimate(operator_view, list(operator_adversaries), goal, params)
+    before = safe_operator_map(operator_view, list(operator_adversaries), params.operator_params()).grid
     after = _estimate(merged, _merge_adversaries(operator_adversaries, robot_adversaries), goal, params)
 
     operator_arcs = _arcs(operator_pts)
     temporary_goal = (float(operator_pts[-1][0]), float(operator_pts[-1][1]))
-    baseline = float(t) + (float(operator_arcs[-1]) + before.chi(temporary_goal)) / v_h
+    news_moves = after.moves_from(temporary_goal)
 
     robot_arcs = _arcs(robot_pts)
     robot_idx = _robot_candidates(robot_arcs, params.spacing, params.max_robot_candidates)
     robot_cells = [robot_nav.cell_of((float(robot_pts[k][0]), float(robot_pts[k][1])), "robot_path")
                    for k in robot_idx]
     meetings = _meeting_candidates(operator_pts, operator_arcs, params.spacing, params.max_meeting_candidates,
-                                   before.safe.known_free(), before.safe)
+                                   before.known_free(), before)
     last_meeting = len(meetings) - 1
+    last_robot = len(robot_idx) - 1
 
     # One chi_after and one robot distance field per distinct p_com cell.
     cache = {}
@@ -470,7 +511,8 @@ def optimize_return(
     solver = pywraplp.Solver.CreateSolver("GLOP")
     if solver is None:
         raise RuntimeError("OR-Tools: the GLOP solver is unavailable")
-    best = None
+    solved: List[Tuple[int, int, ReturnPlan]] = []
+    baseline = math.inf
     solves = 0
     for i, k in enumerate(robot_idx):
         for j, (point, arc) in enumerate(meetings):
@@ -485,8 +527,15 @@ def optimize_return(
             if solution is None:
                 continue
             t_com, t_w = solution
-            objective = t_com + chi / v_h
-            if best is None or objective < best.objective:
-                waypoint = (float(robot_pts[k][0]), float(robot_pts[k][1]))
-                best = ReturnPlan(k, waypoint, point, t_com, t_w, objective)
-    return ReturnDecision(best, baseline, solves, params.margin)
+            waypoint = (float(robot_pts[k][0]), float(robot_pts[k][1]))
+            solved.append((i, j, ReturnPlan(k, waypoint, point, t_com, t_w, t_com + chi / v_h)))
+            if i == last_robot and j == last_meeting:
+                baseline = t_com + chi / v_h
+    best = None
+    if solved:
+        # Equally good within the margin: leave the plan as late as possible, then meet as late.
+        top = min(plan.objective for _, _, plan in solved)
+        i, j, best = max((entry for entry in solved if entry[2].objective <= top + params.margin),
+                         key=lambda entry: (entry[0], entry[1]))
+    leaves_plan = best is not None and (best.robot_index < int(robot_idx[-1]) or last_robot == 0)
+    return ReturnDecision(best, baseline, solves, params.margin, news_moves, leaves_plan)

@@ -19,7 +19,6 @@ from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
-from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.operator import plan_operator
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
@@ -135,6 +134,12 @@ def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, 
     return position, rest, t + remaining / speed
 
 
+# Why a robot set off to the operator (``memory["return_rule"]``, ``summary.json``'s
+# ``return_events_by_rule``): the return optimisation, or the fallback for a waiting operator.
+RETURN_BY_OPTIMISATION = "optimisation"
+RETURN_BY_NEWS = "news"
+
+
 class BodyGuardsRobot:
     """Plans one robot: explore the frontier that helps the operator most, return when it pays."""
 
@@ -149,9 +154,10 @@ class BodyGuardsRobot:
         if mem.get("contact") == robot.last_operator_contact:
             return False
         mem["contact"] = robot.last_operator_contact
-        mem["shared_version"] = robot.knowledge.version
+        recorded = robot.shared_view is not None
+        mem["shared_version"] = robot.shared_version if recorded else robot.knowledge.version
         if robot.last_operator_contact > 0 or robot.operator_news is not None:
-            mem["operator_view"] = robot.knowledge.risk_view()
+            mem["operator_view"] = robot.shared_view if recorded else robot.knowledge.risk_view()
             mem["operator_adversaries"] = robot.knowledge.adversary_list()
         return True
 
@@ -356,27 +362,25 @@ class BodyGuardsRobot:
         )
         self._timing(robot, "return_opt", t0)
         best = decision.best
-        # A waiting operator moves on only with news that gives it a new temporary goal
-        # (eq:temporary-h-goal on its map after the exchange); other returns to it are wasted.
-        useful = (waiting or explore.mode == "idle") and news_moves_operator(
-            t, robot, self.return_params.operator_params(), estimate)
-        if best is not None and (decision.should_return or useful):
+        if decision.should_return:
             prefix = list(explore.waypoints[: best.robot_index])
             start = prefix[-1] if prefix else robot.position
             leg = core.astar(robot.knowledge.grid, start, best.meeting_point)
             if leg.found and self._keeps_appointment(robot, best.meeting_point, best.meeting_time, postpone):
                 mem["meeting_time"] = best.meeting_time
+                mem["return_rule"] = RETURN_BY_OPTIMISATION
                 return Plan(tuple(prefix) + leg.waypoints, "return", best.meeting_point)
-        if waiting and useful:
-            # The operator waits for news that, by the estimate, does not move it yet; it may
-            # still clear its way. Bring it (event-triggered, as a fallback), even if that
-            # makes the robot late for its next meeting: the operator comes first, and the
-            # peer, who cannot be told, gives up on the meeting after its timeout.
+        if waiting and decision.news_moves and (best is None or decision.should_return):
+            # The operator waits for news that moves it, and the optimisation found no way to
+            # bring it (no feasible pair, or the leg to it or the next appointment fails).
+            # Bring it straight (event-triggered, as a fallback), even if that makes the robot
+            # late for its next meeting: the operator comes first, and the peer, who cannot be
+            # told, gives up on the meeting after its timeout.
             target = op_path[-1] if op_path else op_position
             leg = core.astar(robot.knowledge.grid, robot.position, target)
-            arrival = t + leg.length / robot.params.robot_speed
             if leg.found:
-                mem["meeting_time"] = arrival
+                mem["meeting_time"] = t + leg.length / robot.params.robot_speed
+                mem["return_rule"] = RETURN_BY_NEWS
                 return Plan(leg.waypoints, "return", target)
         return explore
 

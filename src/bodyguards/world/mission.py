@@ -14,7 +14,7 @@ Format (YAML, ``yaml.safe_load`` semantics; lengths in metres, times in seconds)
     turn_rate: 1.5               # [rad/s]
     operator_speed: 0.3          # [m/s]
     sensor_range: 8.0
-    detection_range: 3.0
+    detection_range: 8.0         # [m] adversaries in sight this close are detected (the sensor range)
     comm_range: 5.0              # a number, or .inf / "inf" for unlimited
     replan_period: 2.0
     time_limit: 3600.0
@@ -51,7 +51,7 @@ DEFAULTS: Dict[str, Any] = {
     "turn_rate": 1.5,
     "operator_speed": 0.3,
     "sensor_range": 8.0,
-    "detection_range": 3.0,
+    "detection_range": 8.0,  # sec:problem: detected in sight within the sensor range r_s
     "comm_range": 5.0,
     "replan_period": 2.0,
     "time_limit": 3600.0,

@@ -6,6 +6,8 @@ safety monitor as BodyGuards; only the named part changes:
 - ``tare``, ``poi``, ``fsmp``: the robots' exploration (TARE-like, POI-like, FSMP-like
   re-implementations of the ideas); BodyGuards operator; ETC returns.
 - ``etc``, ``ttc``: BodyGuards exploration and operator; event- or time-triggered returns.
+- ``etc-literal``: ETC as the paper describes it, returning whenever the operator waits,
+  without testing whether the news would move it.
 - ``nprz``: BodyGuards without potential risk zones (``def:TEZ``) in the operator's safe map
   and in the robots' model of it.
 """
@@ -67,6 +69,7 @@ BASELINES: Dict[str, Callable[[], object]] = {
     "poi": lambda: BaselineStrategy("poi", PoiRobot()),
     "fsmp": lambda: BaselineStrategy("fsmp", FsmpRobot()),
     "etc": lambda: BaselineStrategy("etc", EventTriggeredRobot()),
+    "etc-literal": lambda: BaselineStrategy("etc-literal", EventTriggeredRobot(news_test=False)),
     "ttc": ttc_strategy,
     "nprz": nprz_strategy,
 }

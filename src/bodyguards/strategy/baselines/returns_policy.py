@@ -9,6 +9,8 @@ optimisation (``eq:sub-problem``) by a fixed trigger:
   robot's map now), the operator would leave the spot. Without that test a robot whose news
   does not help the operator (coverage exploration elsewhere) comes back again and again to an
   operator that stays put; with it, news is checked at most every ``RobotParams.return_period``.
+- ETC-literal: ETC as the paper describes it: return whenever the operator is estimated to be
+  waiting at its temporary goal and the robot has news, without the test.
 - TTC (time-triggered): return every ``period`` seconds since the last exchange with the
   operator, when the robot has news.
 
@@ -25,7 +27,10 @@ from typing import Optional
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.news import news_moves_operator
-from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams, estimate_operator
+from bodyguards.strategy.returns import ReturnParams
+from bodyguards.strategy.robot import RETURN_BY_NEWS, BodyGuardsRobot, RobotParams, estimate_operator
+
+RETURN_BY_TIMER = "timer"  # ``memory["return_rule"]`` of a TTC return
 
 
 def has_news(robot: AgentView) -> bool:
@@ -46,11 +51,11 @@ def operator_waiting(robot: AgentView, t: float) -> bool:
     return estimate is not None and estimate[2] <= t
 
 
-def return_to_temporary_goal(t: float, robot: AgentView) -> Optional[Plan]:
+def return_to_temporary_goal(t: float, robot: AgentView, rule: str) -> Optional[Plan]:
     """A return plan to the operator's estimated temporary goal, or None without a known way.
 
     Records the expected arrival as ``memory["meeting_time"]``, from which the robot waits
-    there for ``meeting_timeout``.
+    there for ``meeting_timeout``, and ``rule`` as ``memory["return_rule"]``.
     """
     estimate = estimate_operator(robot, t)
     if estimate is None:
@@ -64,6 +69,7 @@ def return_to_temporary_goal(t: float, robot: AgentView) -> Optional[Plan]:
     if not leg.found:
         return None
     robot.memory["meeting_time"] = t + leg.length / robot.params.robot_speed
+    robot.memory["return_rule"] = rule
     return Plan(leg.waypoints, "return", target)
 
 
@@ -72,13 +78,25 @@ class EventTriggeredRobot(BodyGuardsRobot):
 
     The operator model of the news test comes from ``return_params`` (its potential risk
     zones, cluster size, holes), as in the BodyGuards return optimisation.
+
+    Args:
+        news_test: return only with news that would move the operator on; off, any news
+            counts (``etc-literal``, the paper's ETC).
     """
+
+    def __init__(self, params: Optional[RobotParams] = None, return_params: Optional[ReturnParams] = None,
+                 news_test: bool = True):
+        super().__init__(params, return_params)
+        self.news_test = news_test
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
         """``explore``, or a return once the operator waits and the robot has news that moves it."""
         mem = robot.memory
         if not (has_news(robot) and operator_waiting(robot, t)):
             return explore
+        if not self.news_test:
+            back = return_to_temporary_goal(t, robot, RETURN_BY_NEWS)
+            return back if back is not None else explore
         if mem.get("etc_checked_version") == robot.knowledge.version:
             return explore  # this knowledge was found not to move the operator
         if t < mem.get("etc_next_check", -math.inf) and explore.mode != "idle":
@@ -87,7 +105,7 @@ class EventTriggeredRobot(BodyGuardsRobot):
         mem["etc_checked_version"] = robot.knowledge.version
         if not news_moves_operator(t, robot, self.return_params.operator_params(), estimate_operator(robot, t)):
             return explore
-        back = return_to_temporary_goal(t, robot)
+        back = return_to_temporary_goal(t, robot, RETURN_BY_NEWS)
         return back if back is not None else explore
 
 
@@ -110,5 +128,5 @@ class TimeTriggeredRobot(BodyGuardsRobot):
         """``explore``, or a return once ``period`` has passed since the last contact, with news."""
         if t - robot.last_operator_contact < self.period or not has_news(robot):
             return explore
-        back = return_to_temporary_goal(t, robot)
+        back = return_to_temporary_goal(t, robot, RETURN_BY_TIMER)
         return back if back is not None else explore
