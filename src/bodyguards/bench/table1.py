@@ -126,9 +126,9 @@ def statistics_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSp
             reference = _reach_by_seed(groups.get((world, REFERENCE_METHOD, r), []))
             for method in methods:
                 group = groups.get((world, method, r), [])
-                lines.append("| " + " | ".join([world, str(r), DISPLAY_NAMES.get(method, method)]
-                                               + _statistics_cells(group, method, reference)) + " |")
-    lines += ["", f"Δ: mean over seeds both reached of (method − {DISPLAY_NAMES[REFERENCE_METHOD]}) reach time, "
+                cells = [world, str(r), DISPLAY_NAMES.get(method, method), *_statistics_cells(group, method, reference)]
+                lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", f"Δ: mean over seeds both reached of (method - {DISPLAY_NAMES[REFERENCE_METHOD]}) reach time, "
               "percentile bootstrap 95 % interval; negative is faster than "
               f"{DISPLAY_NAMES[REFERENCE_METHOD]}. Stall: the operator stood still over {STALL_S:.0f} s at once. "
               "Returns by optimisation: return events the return optimisation sent a robot to, of all "
