@@ -302,14 +302,29 @@ def test_the_baseline_is_finishing_the_plan_then_meeting_at_the_temporary_goal()
     assert decision.best.objective <= decision.baseline
 
 
-def test_a_fast_robot_finishes_its_plan_before_an_operator_that_waits_briefly():
-    # The robot would be back 4 s later than if it left now: within the margin, it maps on.
+def test_a_fast_robot_finishes_its_plan_then_comes_to_a_waiting_operator():
+    # Leaving now would bring the robot 4 s sooner: within the margin, it maps on to the end of
+    # its plan, and commits to coming then (HybPlan), since the operator waits for it.
     position, path = in_room()
     decision = decide(position, path, operator_path=[], v_r=2.0)
     assert decision.news_moves
     assert not decision.leaves_plan
     assert decision.best.robot_index == len(path)
-    assert not decision.should_return
+    assert decision.best.wait_time > 0
+    assert decision.should_return
+
+
+def test_a_return_that_keeps_the_operator_walking_can_wait_for_the_next_decision():
+    # The robot mapped the corridor's east end: news that moves the operator on from p_g-hat,
+    # but no shortcut. It finishes its plan and still meets the operator there before it arrives.
+    east = ascii_grid([row[:23] + ("..." if 1 <= i <= 4 else row[23:]) for i, row in enumerate(OPERATOR_ROWS)])
+    position, path = (10.5, 3.5), [(x + 0.5, 3.5) for x in range(11, 14)]
+    for v_r in (1.0, 2.0, 4.0):
+        decision = decide(position, path, v_r=v_r, robot=east)
+        assert decision.news_moves
+        assert decision.best.robot_index == len(path) and decision.best.meeting_point == TEMPORARY_GOAL
+        assert decision.best.wait_time == 0.0 and decision.best.objective == decision.baseline
+        assert not decision.should_return
 
 
 def test_a_fast_robot_maps_on_and_still_catches_the_operator_on_its_way():

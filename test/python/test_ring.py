@@ -147,11 +147,17 @@ def test_a_return_keeps_the_next_appointment_or_the_predecessor_postpones_it():
     robot = _view((10.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
     # Meeting the operator at x=4.5 at t=10 leaves 8 m back: there by t=18, before 30.
     assert planner._keeps_appointment(robot, (4.5, 1.5), 10.0, postpone=None)
-    # At t=25 it would be back only at t=33: not without postponing ...
-    assert not planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone=None)
+    # At t=45 it would be back only at t=53, later than the peer waits: not without postponing ...
+    late = RobotParams().late_allowance
+    assert 53.0 > 30.0 + late
+    assert not planner._keeps_appointment(robot, (4.5, 1.5), 45.0, postpone=None)
     assert robot.appointments["robot_1"] == ((12.5, 1.5), 30.0)
     # ... which moves the meeting to when the robot can be there (eq:return-event).
-    assert planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone="robot_1")
+    assert planner._keeps_appointment(robot, (4.5, 1.5), 45.0, postpone="robot_1")
+    assert robot.appointments["robot_1"] == ((12.5, 1.5), pytest.approx(53.0))
+    # Back at t=33, within what the peer waits: the return goes ahead, the robot a little late.
+    robot = _view((10.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
+    assert planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone=None)
     assert robot.appointments["robot_1"] == ((12.5, 1.5), pytest.approx(33.0))
 
 
@@ -182,6 +188,16 @@ def test_neighbours_of_a_robot_that_did_not_come_give_up_on_it_and_meet_each_oth
     assert all(plan is not None and plan.mode == "ring" for plan in plans)
     assert left.appointments["robot_2"] == right.appointments["robot_0"]
     assert left.memory["ring_frontier"] == (2.5, 1.5) and right.memory["ring_frontier"] == (18.5, 1.5)
+    # Planned again with an exploration horizon, the meeting is as far ahead, at the same point;
+    # the time the tailing plans leave is spare, and the two no longer replan while in contact.
+    tight = left.appointments["robot_2"]
+    for robot in (left, right):
+        robot.appointments.pop("robot_0" if robot is right else "robot_2")
+    for robot in (left, right):
+        ring_meeting(45.5, robot, 4, _choose, horizon=120.0)
+    assert left.appointments["robot_2"] == right.appointments["robot_0"] == (tight[0], 165.5)
+    assert tight[1] < 165.5
+    assert ring_meeting(60.0, left, 4, _choose, horizon=120.0) is None  # not due: no new plan
 
 
 def test_fresh_news_of_a_gone_robot_brings_it_back_into_the_ring():

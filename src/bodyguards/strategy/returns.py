@@ -144,12 +144,14 @@ class ReturnDecision:
 
     @property
     def should_return(self) -> bool:
-        """True when the robot's news moves the operator and the best plan is not ``baseline``'s:
-        it leaves the plan before its end, or meets the operator sooner than at ``p_g-hat``
-        after it (by more than ``margin``)."""
+        """True when the robot's news moves the operator and the robot should commit to the best
+        plan now: it leaves the plan before its end, it beats ``baseline`` by more than
+        ``margin``, or the operator would wait for it. Only a plan that keeps the operator
+        walking may be put off to the next decision: putting off one that makes it wait
+        would, leg after leg, keep it waiting for good."""
         if self.best is None or not self.news_moves:
             return False
-        return self.leaves_plan or self.best.objective < self.baseline - self.margin
+        return self.leaves_plan or self.best.objective < self.baseline - self.margin or self.best.wait_time > 0
 
 
 def _is_real(value: object) -> bool:
@@ -440,9 +442,9 @@ def optimize_return(
     travel or infinite ``chi_after(p_com)`` are skipped without an LP. Pairs within
     ``params.margin`` of the best objective are equally good: the latest ``p'_r`` wins, then the
     latest ``p_com``. The robot should return (``should_return``, following ``eq:robot-plan``'s
-    HybPlan) when its map would move the operator on from ``p_g-hat`` and that plan is not the
-    baseline: its ``p'_r`` is before the plan's last waypoint (or the plan is empty), or it
-    beats the baseline by more than ``margin``.
+    HybPlan) when its map would move the operator on from ``p_g-hat`` and that plan cannot wait
+    for the next decision: its ``p'_r`` is before the plan's last waypoint (or the plan is
+    empty), it beats the baseline by more than ``margin``, or the operator waits for it.
 
     Args:
         t: current time [s].

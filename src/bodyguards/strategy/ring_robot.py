@@ -59,7 +59,7 @@ def _start_of(appointments: dict, exclude: str, position: core.Point, t: float) 
     return point, when
 
 
-def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Optional[Plan]:
+def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser, horizon: float = 0.0) -> Optional[Plan]:
     """A new tailing plan if a planned meeting with a ring neighbour takes place now.
 
     Args:
@@ -68,6 +68,10 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
         robots: robots in the team.
         choose: picks a frontier for a robot setting off from a point, avoiding a list of
             points (others' frontiers); None if none.
+        horizon: the next meeting is at least this far ahead [s], >= 0. The time beyond the
+            tailing plan is spare: the robots explore meanwhile (``eq:update_frontier``), and
+            two robots whose frontiers lie close together do not meet again every few
+            seconds.
     """
     me = robot.index
     gone = ring_gone(robot)
@@ -94,7 +98,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser) -> Op
                                  delay_i=free_1 - t, delay_j=free_2 - t)
         if ring is None:
             continue
-        robot.appointments[name] = (ring.meeting.point, ring.meeting.time)
+        robot.appointments[name] = (ring.meeting.point, max(ring.meeting.time, t + horizon))
         robot.memory["ring_peer"] = name
         robot.memory["ring_frontier"] = ring.frontier_i if first is robot else ring.frontier_j
         mine = ring.tail_i if first is robot else ring.tail_j

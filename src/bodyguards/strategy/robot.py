@@ -52,6 +52,13 @@ class RobotParams:
         peer_plan_timeout: a peer's plan heard longer ago than this no longer counts [s].
         ring: plan ring meetings with the two ring neighbours (``subsubsec:ring``). Off by
             default for now: as tuned, waiting for appointments slows missions down.
+        ring_horizon: a ring meeting is planned at least this far ahead [s]; the time the
+            tailing plan leaves is explored (``eq:update_frontier``).
+        clear_blockers: a frontier whose potential risk zone first cuts the operator's best
+            route to the goal costs only the robot's travel (:func:`operator_blocker`).
+        late_allowance: a return may make the robot this late for its next ring meeting [s]
+            (its peer waits ``meeting_timeout`` for it); later returns move the meeting only
+            when deciding at a meeting (``eq:return-event``).
     """
 
     weights: FrontierWeights = field(default_factory=FrontierWeights)
@@ -66,6 +73,9 @@ class RobotParams:
     return_period: float = 4.0
     peer_plan_timeout: float = 60.0
     ring: bool = False
+    ring_horizon: float = 60.0
+    late_allowance: float = 15.0
+    clear_blockers: bool = True
 
 
 def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -> Tuple[core.Point, List[core.Point]]:
@@ -114,6 +124,41 @@ def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point
         return None
     k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
     return float(centers[k, 0]), float(centers[k, 1])
+
+
+def _gap(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> float:
+    """Distance [m] from ``point`` to the nearest cell of ``frontier``."""
+    centers = grid.centers_of(frontier.cells)
+    return float(np.min(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
+
+
+def operator_blocker(view: core.GridMap, adversaries: Sequence[core.Adversary], operator: core.Point,
+                     goal: core.Point, params: RobotParams) -> Optional[core.Point]:
+    """Where a potential risk zone first cuts the operator's best route to ``p_G``, if one does.
+
+    The route is the shortest way from the operator to the goal on ``view`` (the robot's map,
+    which the operator holds after a return) with unknown space and potential risk zones
+    counted free and known risk regions blocked: the path of ``chi`` were no zone in the way.
+    Walking it from the operator, the operator's safe map (``eq:map-update``) ends where the
+    route enters a potential risk zone: that of the frontier where the route goes on into
+    unknown space, or that of a frontier beside the route. That first zone cell is returned:
+    the operator will stop there whatever else the robots explore. None when the route is
+    safe up to unknown space, or when there is no route.
+    """
+    safe = core.safe_map(view, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
+                         min_cluster_size=params.min_cluster_size)
+    if not view.contains(operator) or not view.contains(goal):
+        return None
+    route = core.astar(view, operator, goal, core.Traversal.UNKNOWN_FREE, blocked=safe.risk)
+    if not route.found:
+        return None
+    xs, ys = route.cells[:, 0], route.cells[:, 1]
+    unknown = view.data[ys, xs] < 0
+    stops = np.flatnonzero(unknown | safe.zones[ys, xs])
+    if not stops.size or unknown[stops[0]]:
+        return None  # safe all the way, or unknown first
+    x, y = route.points[stops[0]]
+    return float(x), float(y)
 
 
 def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
@@ -212,7 +257,7 @@ class BodyGuardsRobot:
         adopt_offered(t, robot)
         adopt_postponed(t, robot, n)
         t0 = time.perf_counter()
-        tail = ring_meeting(t, robot, n, self._choose)
+        tail = ring_meeting(t, robot, n, self._choose, self.params.ring_horizon)
         if tail is not None:
             self._timing(robot, "meeting", t0)
             peer = mem["ring_peer"]
@@ -248,11 +293,32 @@ class BodyGuardsRobot:
                                     p.min_cluster_size, nav_map=robot.knowledge.grid)
         return targets, costs
 
+    def _blocker(self, robot: AgentView, targets: core.GridMap, costs: List[FrontierCost],
+                 operator_position: core.Point, given_up: Sequence[core.Point] = (), radius: float = 0.0
+                 ) -> Tuple[Optional[FrontierCost], Optional[core.Point]]:
+        """The reachable frontier whose zone first cuts the operator's best route
+        (:func:`operator_blocker`), and the cell of it nearest that cut; (None, None) if none."""
+        if not self.params.clear_blockers:
+            return None, None
+        blocking = operator_blocker(targets, robot.knowledge.adversary_list(), operator_position,
+                                    robot.params.goal, self.params)
+        reachable = [c for c in costs if math.isfinite(c.robot_distance)]
+        if blocking is None or not reachable:
+            return None, None
+        blocker = min(reachable, key=lambda c: _gap(targets, c.frontier, blocking))
+        spot = _nearest_cell(targets, blocker.frontier, blocking, given_up, radius)
+        return (blocker, spot) if spot is not None else (None, None)
+
     def _choose(self, robot: AgentView, start: core.Point, avoid: List[core.Point]) -> Optional[core.Point]:
-        """``eq:next-frontier`` for a robot setting off from ``start``, away from ``avoid``."""
+        """``eq:next-frontier`` for a robot setting off from ``start``, away from ``avoid``; the
+        frontier that frees the operator (:meth:`_blocker`) first."""
         p = self.params
         estimate = estimate_operator(robot, robot.operator_news.time if robot.operator_news else 0.0)
-        _, costs = self._frontier_costs(robot, start, estimate[0] if estimate else start)
+        operator_position = estimate[0] if estimate else start
+        targets, costs = self._frontier_costs(robot, start, operator_position)
+        blocker, spot = self._blocker(robot, targets, costs, operator_position)
+        if blocker is not None and all(math.dist(spot, q) > p.peer_radius for q in avoid):
+            return spot
         for c in costs:
             rep = c.frontier.representative
             if math.isfinite(c.robot_distance) and all(math.dist(rep, q) > p.peer_radius for q in avoid):
@@ -283,6 +349,8 @@ class BodyGuardsRobot:
         def given_up_on(point: core.Point) -> bool:
             return any(math.dist(point, q) <= given_up_radius for q in given_up)
 
+        blocker, blocker_spot = self._blocker(robot, targets, costs, operator_position, given_up, given_up_radius)
+
         best = None
         best_cost = math.inf
         current_cost = math.inf
@@ -309,6 +377,11 @@ class BodyGuardsRobot:
                 # part next to the operator first.
                 cost = p.weights.w1 * c.robot_distance
                 pinned[id(c)] = near
+            elif c is blocker:
+                # Its zone cuts the operator's best route (the operator would stop there): the
+                # operator's whole remaining estimate hangs on it, so only the robot's travel counts.
+                cost = p.weights.w1 * c.robot_distance
+                pinned[id(c)] = blocker_spot
             if any(math.dist(rep, q) <= p.peer_radius for q in peers):
                 cost += p.peer_penalty
             if current.target is not None and math.dist(_nearest_cell(targets, c.frontier, current.target),
@@ -401,6 +474,9 @@ class BodyGuardsRobot:
         if ready <= meeting_time:
             return True
         if peer != postpone:
-            return False
+            if ready > meeting_time + self.params.late_allowance:
+                return False
+            robot.appointments[peer] = (meeting, ready)  # late, but within the peer's patience
+            return True
         robot.appointments[peer] = (meeting, ready)
         return True
