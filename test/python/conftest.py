@@ -21,11 +21,12 @@ def ascii_grid(rows: list[str], resolution: float = 1.0, origin=(0.0, 0.0)) -> c
 
 
 def long_tiny_rooms():
-    """worlds/tiny_rooms.yaml with adversaries detected only within 3 m: the mission lasts long
-    enough for a ring to give up on a failed robot (with 8 m detection the operator is there first)."""
+    """worlds/tiny_rooms.yaml with adversaries detected only within 3 m and a slow operator: the
+    mission lasts long enough for a ring to give up on a failed robot (otherwise the operator is
+    at the goal first)."""
     import dataclasses
 
     from bodyguards.world import load_mission
 
     return dataclasses.replace(load_mission(Path(__file__).resolve().parents[2] / "worlds" / "tiny_rooms.yaml"),
-                               detection_range=3.0)
+                               detection_range=3.0, operator_speed=0.1)

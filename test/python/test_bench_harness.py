@@ -79,7 +79,11 @@ def test_table1_writes_one_row_per_run_and_the_table(pool_sweep):
     assert [cells[:2] for cells in body] == [["**Tiny Corridor**", "Ours"], ["", "reference"]]
     assert all(len(cells) == len(header) for cells in body)
     assert all(cells[-4:-2] == ["2/2", "2/2"] or cells[-4:-2] == ["**2/2**", "**2/2**"] for cells in body)
-    assert "Case1: 1 robot, Case2: 2 robots" in table[-1]
+    legend = table.index("## Paired statistics") - 2
+    assert "Case1: 1 robot, Case2: 2 robots" in table[legend]
+    stats = [[c.strip() for c in line.strip("|").split("|")] for line in table[legend + 4:] if line.startswith("| ")]
+    assert stats[0][:3] == ["World", "Robots", "Method"] and len(stats) == 1 + 4  # 2 team sizes x 2 methods
+    assert {row[2] for row in stats[1:]} == {"Ours", "reference"}
 
 
 def _row(method, robots, seed, status="reached", violations=0, find=10.0, reach=20.0, dist=5.0):

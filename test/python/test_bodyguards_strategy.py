@@ -158,32 +158,32 @@ BLOCKED_CORRIDOR = [
 
 
 def test_the_zone_that_first_cuts_the_operators_route_is_found():
-    from bodyguards.strategy.robot import RobotParams, operator_blocker
+    from bodyguards.strategy.route_blocker import operator_blocker
 
-    params = RobotParams(risk_range=2.0, sample_step=1.0)
+    params = (2.0, 1.0, 3)  # risk range [m], sample step [m], min cluster size
     grid = ascii_grid(BLOCKED_CORRIDOR)
-    spot = operator_blocker(grid, (), (1.5, 2.5), (20.5, 2.5), params)
+    spot = operator_blocker(grid, (), (1.5, 2.5), (20.5, 2.5), *params)
     assert spot is not None
     # On the corridor, at most the risk range from the opening's frontier (row 4, x 9..11).
     assert 1.5 <= spot[1] <= 3.5 and 7.0 <= spot[0] <= 10.5
-    assert min(abs(spot[0] - x) for x in (9.5, 10.5, 11.5)) <= params.risk_range + 1.0
+    assert min(abs(spot[0] - x) for x in (9.5, 10.5, 11.5)) <= params[0] + 1.0
     # Without the opening, nothing stands in the way.
     closed = ascii_grid([row.replace("?", "#").replace("...#", "####") if i >= 4 else row
                          for i, row in enumerate(BLOCKED_CORRIDOR)])
-    assert operator_blocker(closed, (), (1.5, 2.5), (20.5, 2.5), params) is None
+    assert operator_blocker(closed, (), (1.5, 2.5), (20.5, 2.5), *params) is None
 
 
 def test_the_zone_of_the_frontier_ahead_stops_the_operator_too():
-    from bodyguards.strategy.robot import RobotParams, operator_blocker
+    from bodyguards.strategy.route_blocker import operator_blocker
 
     # The corridor's east half unknown: the operator stops short of the frontier ahead, at
     # the edge of its zone, the first zone cell on its route.
-    params = RobotParams(risk_range=2.0, sample_step=1.0)
+    params = (2.0, 1.0, 3)  # risk range [m], sample step [m], min cluster size
     rows = [row[:6] + "?" * 15 + row[-1] if 1 <= i <= 3 else row for i, row in enumerate(BLOCKED_CORRIDOR)]
     rows[4] = rows[5] = "#" * len(rows[0])
-    spot = operator_blocker(ascii_grid(rows), (), (1.5, 2.5), (20.5, 2.5), params)
-    assert spot is not None and 6.0 - params.risk_range - 1.0 <= spot[0] < 6.0
+    spot = operator_blocker(ascii_grid(rows), (), (1.5, 2.5), (20.5, 2.5), *params)
+    assert spot is not None and 6.0 - params[0] - 1.0 <= spot[0] < 6.0
     # Standing in unknown-free space past every zone, or with no way at all: nothing to clear.
     walled = ascii_grid(["#" * len(rows[0])] * len(rows))
     walled.data[2, 1] = walled.data[2, 20] = 0
-    assert operator_blocker(walled, (), (1.5, 2.5), (20.5, 2.5), params) is None
+    assert operator_blocker(walled, (), (1.5, 2.5), (20.5, 2.5), *params) is None

@@ -10,13 +10,13 @@ import pytest
 from ortools.linear_solver import pywraplp
 
 from bodyguards import core
+from bodyguards.strategy.meeting_lp import solve_meeting_lp
 from bodyguards.strategy.returns import (
     ReturnDecision,
     ReturnParams,
     ReturnPlan,
     merge_maps,
     optimize_return,
-    solve_meeting_lp,
 )
 from conftest import ascii_grid
 

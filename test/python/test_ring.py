@@ -149,7 +149,7 @@ def test_a_return_keeps_the_next_appointment_or_the_predecessor_postpones_it():
     assert planner._keeps_appointment(robot, (4.5, 1.5), 10.0, postpone=None)
     # At t=45 it would be back only at t=53, later than the peer waits: not without postponing ...
     late = RobotParams().late_allowance
-    assert 53.0 > 30.0 + late
+    assert 30.0 + late < 53.0
     assert not planner._keeps_appointment(robot, (4.5, 1.5), 45.0, postpone=None)
     assert robot.appointments["robot_1"] == ((12.5, 1.5), 30.0)
     # ... which moves the meeting to when the robot can be there (eq:return-event).

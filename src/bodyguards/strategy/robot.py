@@ -31,6 +31,7 @@ from bodyguards.strategy.ring_robot import (
     ring_gone,
     ring_meeting,
 )
+from bodyguards.strategy.route_blocker import frontier_gap, operator_blocker
 
 
 @dataclass(frozen=True)
@@ -124,41 +125,6 @@ def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point
         return None
     k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
     return float(centers[k, 0]), float(centers[k, 1])
-
-
-def _gap(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> float:
-    """Distance [m] from ``point`` to the nearest cell of ``frontier``."""
-    centers = grid.centers_of(frontier.cells)
-    return float(np.min(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
-
-
-def operator_blocker(view: core.GridMap, adversaries: Sequence[core.Adversary], operator: core.Point,
-                     goal: core.Point, params: RobotParams) -> Optional[core.Point]:
-    """Where a potential risk zone first cuts the operator's best route to ``p_G``, if one does.
-
-    The route is the shortest way from the operator to the goal on ``view`` (the robot's map,
-    which the operator holds after a return) with unknown space and potential risk zones
-    counted free and known risk regions blocked: the path of ``chi`` were no zone in the way.
-    Walking it from the operator, the operator's safe map (``eq:map-update``) ends where the
-    route enters a potential risk zone: that of the frontier where the route goes on into
-    unknown space, or that of a frontier beside the route. That first zone cell is returned:
-    the operator will stop there whatever else the robots explore. None when the route is
-    safe up to unknown space, or when there is no route.
-    """
-    safe = core.safe_map(view, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
-                         min_cluster_size=params.min_cluster_size)
-    if not view.contains(operator) or not view.contains(goal):
-        return None
-    route = core.astar(view, operator, goal, core.Traversal.UNKNOWN_FREE, blocked=safe.risk)
-    if not route.found:
-        return None
-    xs, ys = route.cells[:, 0], route.cells[:, 1]
-    unknown = view.data[ys, xs] < 0
-    stops = np.flatnonzero(unknown | safe.zones[ys, xs])
-    if not stops.size or unknown[stops[0]]:
-        return None  # safe all the way, or unknown first
-    x, y = route.points[stops[0]]
-    return float(x), float(y)
 
 
 def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
@@ -285,12 +251,21 @@ class BodyGuardsRobot:
 
     def _frontier_costs(self, robot: AgentView, start: core.Point, operator_position: core.Point
                         ) -> Tuple[core.GridMap, List[FrontierCost]]:
-        """The cleared view (holes filled) and ``eq:next-frontier`` costs from ``start``."""
+        """The cleared view (holes filled) and ``eq:next-frontier`` costs from ``start``.
+
+        When no frontier of it is within reach, the holes are all the unknown left: they are
+        unfilled again, since a small pocket in a wall line may be a doorway the sensor only
+        grazed (found on ``tiny_corridor`` once detection reached as far as the sensor).
+        """
         p = self.params
-        targets = fill_unknown_holes(robot.knowledge.risk_view(), p.hole_area)
-        costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
-                                    robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
-                                    p.min_cluster_size, nav_map=robot.knowledge.grid)
+        view = robot.knowledge.risk_view()
+        for hole_area in (p.hole_area, 0.0):
+            targets = fill_unknown_holes(view, hole_area) if hole_area > 0 else view
+            costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
+                                        robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
+                                        p.min_cluster_size, nav_map=robot.knowledge.grid)
+            if any(math.isfinite(c.robot_distance) for c in costs):
+                break
         return targets, costs
 
     def _blocker(self, robot: AgentView, targets: core.GridMap, costs: List[FrontierCost],
@@ -300,12 +275,13 @@ class BodyGuardsRobot:
         (:func:`operator_blocker`), and the cell of it nearest that cut; (None, None) if none."""
         if not self.params.clear_blockers:
             return None, None
-        blocking = operator_blocker(targets, robot.knowledge.adversary_list(), operator_position,
-                                    robot.params.goal, self.params)
+        p = self.params
+        blocking = operator_blocker(targets, robot.knowledge.adversary_list(), operator_position, robot.params.goal,
+                                    p.risk_range, p.sample_step, p.min_cluster_size)
         reachable = [c for c in costs if math.isfinite(c.robot_distance)]
         if blocking is None or not reachable:
             return None, None
-        blocker = min(reachable, key=lambda c: _gap(targets, c.frontier, blocking))
+        blocker = min(reachable, key=lambda c: frontier_gap(targets, c.frontier, blocking))
         spot = _nearest_cell(targets, blocker.frontier, blocking, given_up, radius)
         return (blocker, spot) if spot is not None else (None, None)
 
