@@ -106,6 +106,19 @@ def test_bodyguards_escorts_the_operator_safely_on_tiny_worlds(tmp_path, world):
     assert summary["safety_violations"] == 0
     assert summary["return_events"] >= 1
     assert "return_opt" in summary["planning_ms"]
+    # Every return event has its rule; the escort is at least as long as the shortest safe path.
+    rules = summary["return_events_by_rule"]
+    assert sum(rules.values()) == summary["return_events"] and set(rules) <= {"optimisation", "news", "contact"}
+    assert rules["contact"] >= 1  # at the start, all together
+    assert summary["operator_distance_m"] >= summary["shortest_safe_path_m"] - 0.5
+    assert 0.0 <= summary["longest_stall_s"] < summary["reach_time_s"]
+
+
+@pytest.mark.parametrize("method, rule, world", [("ttc", "timer", "tiny_corridor"), ("etc-literal", "news", "tiny_rooms")])
+def test_a_baseline_names_the_rule_its_returns_follow(tmp_path, method, rule, world):
+    assert cli.main(["run", str(WORLDS / f"{world}.yaml"), "--method", method, "--out", str(tmp_path)]) == 0
+    rules = json.loads((tmp_path / "summary.json").read_text())["return_events_by_rule"]
+    assert set(rules) <= {rule, "contact"} and rules.get(rule, 0) >= 1
 
 
 # The short way (bottom corridor) is held by an adversary nobody knows of; the long way
