@@ -114,7 +114,8 @@ def test_bodyguards_escorts_the_operator_safely_on_tiny_worlds(tmp_path, world):
     assert 0.0 <= summary["longest_stall_s"] < summary["reach_time_s"]
 
 
-@pytest.mark.parametrize("method, rule, world", [("ttc", "timer", "tiny_corridor"), ("etc-literal", "news", "tiny_rooms")])
+@pytest.mark.parametrize("method, rule, world",
+                         [("ttc", "timer", "tiny_corridor"), ("etc-literal", "news", "tiny_rooms")])
 def test_a_baseline_names_the_rule_its_returns_follow(tmp_path, method, rule, world):
     assert cli.main(["run", str(WORLDS / f"{world}.yaml"), "--method", method, "--out", str(tmp_path)]) == 0
     rules = json.loads((tmp_path / "summary.json").read_text())["return_events_by_rule"]
