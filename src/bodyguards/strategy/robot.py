@@ -71,7 +71,7 @@ class RobotParams:
     peer_radius: float = 4.0
     peer_penalty: float = 20.0
     meeting_timeout: float = 30.0
-    return_period: float = 4.0
+    return_period: float = 8.0
     peer_plan_timeout: float = 60.0
     ring: bool = False
     ring_horizon: float = 60.0
