@@ -11,7 +11,6 @@ from bodyguards.bench import options
 # `bodyguards bench SUITE` -> the module in bodyguards.bench whose main(args) runs it (imported on use).
 BENCH_MODULES = {"core": "core_bench", "sim": "sim_bench", "table1": "table1", "safety": "safety_bench",
                  "faults": "faults_bench", "sensitivity": "sensitivity"}
-TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "ttc", "nprz")  # the methods of Table I
 
 
 def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
@@ -86,8 +85,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_experiments(suites) -> None:
     table1 = suites.add_parser("table1", help="the paper's Table I: methods x worlds x team sizes x seeds")
-    table1.add_argument("--methods", type=options.comma_list, default=list(TABLE1_METHODS),
-                        help=f"comma-separated method names (default {','.join(TABLE1_METHODS)})")
+    table1.add_argument("--methods", type=options.comma_list, default=list(options.TABLE1_METHODS),
+                        help=f"comma-separated method names (default {','.join(options.TABLE1_METHODS)})")
     table1.add_argument("--worlds", type=options.comma_list, default=["office", "cave"],
                         help="world names in worlds/ or mission YAML paths (default office,cave)")
     table1.add_argument("--robots", type=options.positive_int_list, default=[1, 2],

@@ -66,3 +66,13 @@ def test_the_statistics_table_pairs_seeds_and_counts_stalls_and_rules():
     assert cells["ETC"][:5] == ["3", "2/3", "0.0", "140", "140"]
     assert cells["ETC"][5] == "+35 [+30, +40] (2)"  # seeds 0 and 1: +30 and +40
     assert cells["ETC"][6:] == ["33%", "1.35", "135", "0% of 2"]
+
+
+def test_table1_runs_every_method_of_the_table_by_default():
+    from bodyguards import cli
+    from bodyguards.bench.table1 import DISPLAY_NAMES
+    from bodyguards.sim.command import METHODS
+
+    args = cli.build_parser().parse_args(["bench", "table1"])
+    assert "etc-literal" in args.methods and args.methods[0] == "bodyguards"
+    assert set(args.methods) <= set(METHODS) and set(args.methods) <= set(DISPLAY_NAMES)

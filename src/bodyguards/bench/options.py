@@ -8,6 +8,9 @@ from typing import List, Optional, Sequence
 
 from bodyguards.bench.runs import world_path
 
+# The methods of Table I (tab:comparison), in the table's order; ``etc-literal`` is ours.
+TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "etc-literal", "ttc", "nprz")
+
 
 def comma_list(text: str) -> List[str]:
     """``a,b,c`` -> ``["a", "b", "c"]`` (blanks dropped)."""

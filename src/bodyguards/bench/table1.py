@@ -21,7 +21,6 @@ from bodyguards.bench.runs import is_success, row_key, world_label
 from bodyguards.bench.runs_csv import RunsFile
 from bodyguards.bench.sweep import RunSpec, format_report, plural, sweep_command, sweep_status
 
-TABLE1_METHODS = ("bodyguards", "tare", "poi", "fsmp", "etc", "etc-literal", "ttc", "nprz")
 DISPLAY_NAMES = {"bodyguards": "Ours", "tare": "TARE", "poi": "POI", "fsmp": "FSMP", "etc": "ETC",
                  "etc-literal": "ETC-literal", "ttc": "TTC", "nprz": "N-PRZ"}
 REFERENCE_METHOD = "bodyguards"  # paired differences are taken to this method
