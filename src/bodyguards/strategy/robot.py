@@ -13,13 +13,12 @@ import time
 from dataclasses import dataclass, field
 from typing import List, Optional, Sequence, Tuple
 
-import numpy as np
-
 from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import plan_operator
+from bodyguards.strategy.operator_estimate import estimate_operator
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import (
@@ -31,7 +30,7 @@ from bodyguards.strategy.ring_robot import (
     ring_gone,
     ring_meeting,
 )
-from bodyguards.strategy.route_blocker import frontier_gap, operator_blocker
+from bodyguards.strategy.route_blocker import frontier_gap, nearest_frontier_cell, operator_blocker
 
 
 @dataclass(frozen=True)
@@ -79,24 +78,6 @@ class RobotParams:
     clear_blockers: bool = True
 
 
-def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -> Tuple[core.Point, List[core.Point]]:
-    """Where one ends after ``distance`` [m] along ``start`` -> waypoints, and what remains."""
-    x, y = start
-    rest = list(waypoints)
-    while rest and distance > 0:
-        tx, ty = rest[0]
-        seg = math.hypot(tx - x, ty - y)
-        if seg <= distance:
-            x, y = tx, ty
-            distance -= seg
-            rest.pop(0)
-        else:
-            x += (tx - x) / seg * distance
-            y += (ty - y) / seg * distance
-            distance = 0.0
-    return (x, y), rest
-
-
 def _passed(plan: Plan, point: core.Point) -> bool:
     """True when ``point`` is no longer among the plan's remaining waypoints."""
     return all(math.dist(q, point) > 1e-6 for q in plan.waypoints)
@@ -110,39 +91,6 @@ def _index(name: str) -> int:
     """The index in a robot name such as "robot_2" (a large number for anything else)."""
     tail = name.rsplit("_", 1)[-1]
     return int(tail) if tail.isdigit() else 1 << 30
-
-
-def _nearest_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point,
-                  avoid: Sequence[core.Point] = (), radius: float = 0.0) -> Optional[core.Point]:
-    """The centre of ``frontier``'s cell nearest to ``point`` [m], of those farther than
-    ``radius`` [m] from every point of ``avoid``; None if there is none."""
-    centers = grid.centers_of(frontier.cells)
-    if len(avoid):
-        a = np.asarray(avoid, dtype=float)
-        gaps = np.hypot(centers[:, None, 0] - a[None, :, 0], centers[:, None, 1] - a[None, :, 1])
-        centers = centers[(gaps > radius).all(axis=1)]
-    if not len(centers):
-        return None
-    k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
-    return float(centers[k, 0]), float(centers[k, 1])
-
-
-def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, List[core.Point], float]]:
-    """The operator's estimated position, remaining path and the time it reaches its target [s].
-
-    The operator walks the plan of its latest news, or, once a return to that estimate found
-    nobody, the plan the robot predicts it made on the map it was given then
-    (``memory["operator_replan"]``, see :meth:`BodyGuardsRobot._predict_replan`).
-    """
-    news = robot.operator_news
-    if news is None:
-        return None
-    speed = robot.params.operator_speed
-    replan = robot.memory.get("operator_replan")
-    waypoints = replan[1] if replan is not None and replan[0] == news.time else news.plan.waypoints
-    position, rest = _walk(news.position, waypoints, speed * max(0.0, t - news.time))
-    remaining = sum(math.dist(a, b) for a, b in zip([position, *rest[:-1]], rest))
-    return position, rest, t + remaining / speed
 
 
 # Why a robot set off to the operator (``memory["return_rule"]``, ``summary.json``'s
@@ -282,7 +230,7 @@ class BodyGuardsRobot:
         if blocking is None or not reachable:
             return None, None
         blocker = min(reachable, key=lambda c: frontier_gap(targets, c.frontier, blocking))
-        spot = _nearest_cell(targets, blocker.frontier, blocking, given_up, radius)
+        spot = nearest_frontier_cell(targets, blocker.frontier, blocking, given_up, radius)
         return (blocker, spot) if spot is not None else (None, None)
 
     def _choose(self, robot: AgentView, start: core.Point, avoid: List[core.Point]) -> Optional[core.Point]:
@@ -335,7 +283,7 @@ class BodyGuardsRobot:
             if not math.isfinite(c.robot_distance):
                 continue
             rep = c.frontier.representative
-            near = _nearest_cell(targets, c.frontier, operator_position)
+            near = nearest_frontier_cell(targets, c.frontier, operator_position)
             # Next to the operator the robot heads for the frontier's nearest cell, unless it
             # has given up on that one; then for the representative, like any other frontier.
             close = math.dist(near, operator_position) <= p.risk_range + 1.0 and not given_up_on(near)
@@ -343,7 +291,7 @@ class BodyGuardsRobot:
                 # The representative stays unseen from where the robot got to (a shadow behind a
                 # rock, say), but the rest of the cluster may hold the way on: try its cell
                 # nearest the robot that it has not given up on.
-                other = _nearest_cell(targets, c.frontier, robot.position, given_up, given_up_radius)
+                other = nearest_frontier_cell(targets, c.frontier, robot.position, given_up, given_up_radius)
                 if other is None:
                     continue
                 pinned[id(c)] = other
@@ -360,7 +308,7 @@ class BodyGuardsRobot:
                 pinned[id(c)] = blocker_spot
             if any(math.dist(rep, q) <= p.peer_radius for q in peers):
                 cost += p.peer_penalty
-            if current.target is not None and math.dist(_nearest_cell(targets, c.frontier, current.target),
+            if current.target is not None and math.dist(nearest_frontier_cell(targets, c.frontier, current.target),
                                                         current.target) <= 1.5:
                 current_cost = min(current_cost, cost)
             if cost < best_cost:

@@ -50,3 +50,18 @@ def operator_blocker(view: core.GridMap, adversaries: Sequence[core.Adversary], 
         return None  # safe all the way, or unknown first
     x, y = route.points[stops[0]]
     return float(x), float(y)
+
+
+def nearest_frontier_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point,
+                  avoid: Sequence[core.Point] = (), radius: float = 0.0) -> Optional[core.Point]:
+    """The centre of ``frontier``'s cell nearest to ``point`` [m], of those farther than
+    ``radius`` [m] from every point of ``avoid``; None if there is none."""
+    centers = grid.centers_of(frontier.cells)
+    if len(avoid):
+        a = np.asarray(avoid, dtype=float)
+        gaps = np.hypot(centers[:, None, 0] - a[None, :, 0], centers[:, None, 1] - a[None, :, 1])
+        centers = centers[(gaps > radius).all(axis=1)]
+    if not len(centers):
+        return None
+    k = int(np.argmin(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
+    return float(centers[k, 0]), float(centers[k, 1])
