@@ -142,9 +142,11 @@ def _local(world: SimWorld, name: str, point: core.Point) -> core.Point:
     return world.frame(name).inverse().apply(point)
 
 
-@pytest.mark.parametrize("mission, robots", [("tiny_corridor", 1), ("tiny_rooms", 2)])
-def test_the_graph_without_ros_escorts_the_operator_to_the_goal(mission, robots):
-    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=0, robots=robots,
+# tiny_rooms seed 7: the operator's path turns round a wall's end at a waypoint; the world once
+# took that for a bump and stopped the operator for good.
+@pytest.mark.parametrize("mission, robots, seed", [("tiny_corridor", 1, 0), ("tiny_rooms", 2, 0), ("tiny_rooms", 2, 7)])
+def test_the_graph_without_ros_escorts_the_operator_to_the_goal(mission, robots, seed):
+    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=seed, robots=robots,
                            config=SimConfig(dt=0.5, time_limit=900.0))
     world = SimWorld(sim)
     names = [r.view.name for r in sim.robots] + ["operator"]

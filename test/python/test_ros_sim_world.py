@@ -87,6 +87,34 @@ def test_the_operator_walks_its_path_and_the_monitor_waits_for_its_first_map():
     assert w.sim.safety.report.unknown_entries == 1  # standing where its map knows nothing
 
 
+def _wall_end(truth: core.GridMap) -> tuple:
+    """An occupied cell (x, y) whose cells below, right and below right are free: a wall's end."""
+    free = truth.data == 0
+    for y, x in zip(*np.nonzero(truth.occupied())):
+        if y > 0 and x + 1 < truth.width and free[y - 1, x] and free[y, x + 1] and free[y - 1, x + 1]:
+            return int(x), int(y)
+    raise AssertionError("no wall end in the truth")
+
+
+def test_walking_round_a_wall_end_through_a_waypoint_is_no_bump():
+    # The step runs from below the wall's end through a waypoint past it; the straight chord
+    # from start to stop crosses the wall's cell, the path walked does not.
+    w = world()
+    truth = w.sim.truth
+    x, y = _wall_end(truth)
+    r = truth.resolution
+    left, bottom = truth.origin[0] + x * r, truth.origin[1] + y * r
+    start, corner, stop = (left + 0.4 * r, bottom - 0.1 * r), (left + 1.05 * r, bottom - 0.05 * r), \
+        (left + 1.3 * r, bottom + 0.3 * r)
+    assert not core.segment_passable(truth, start, stop, core.Traversal.KNOWN_FREE)
+    operator = w.sim.operator
+    operator.view.position = start
+    w.set_operator_path([corner, stop])
+    w.step(dt=1.0)  # 0.3 m: past the corner to the stop
+    assert operator.view.position == pytest.approx(stop)
+    assert operator.view.plan.mode == "move" and operator.view.plan.waypoints == ()
+
+
 def test_robots_see_only_by_their_own_sensing():
     w = world(robots=2)
     w.step()

@@ -246,12 +246,20 @@ class SimWorld:
                    for a, b in zip(points, points[1:]))
 
     def _move(self, agent: Agent, dt: float) -> bool:
-        """Moves ``agent`` one step; an agent never passes through a true obstacle (False then)."""
+        """Moves ``agent`` one step; an agent never passes through a true obstacle (False then).
+
+        The step is checked along the way it went: from where the agent stood through each
+        waypoint it passed to where it stopped. (The straight chord from start to stop cuts the
+        corner at a waypoint, and beside the end of a wall it crosses the wall.)
+        """
         before = agent.view.position
         heading, distance, plan = agent.heading, agent.distance, agent.view.plan
         self.sim._move(agent, dt)
         after = agent.view.position
-        if after != before and not core.segment_passable(self.sim.truth, before, after, core.Traversal.KNOWN_FREE):
+        passed = plan.waypoints[:len(plan.waypoints) - len(agent.view.plan.waypoints)]
+        walked = [before, *passed, after]
+        if after != before and not all(core.segment_passable(self.sim.truth, a, b, core.Traversal.KNOWN_FREE)
+                                       for a, b in zip(walked, walked[1:])):
             agent.view.position, agent.heading, agent.distance, agent.view.plan = before, heading, distance, plan
             if agent.view.index >= 0:
                 self._bump(agent)
