@@ -41,6 +41,7 @@ from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, Link
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
+from bodyguards.ros.mending import Mender
 
 
 @dataclass(frozen=True)
@@ -165,9 +166,10 @@ class CommRelay:
         self.pub_markers = rospy.Publisher("comm/link_markers", MarkerArray, queue_size=1, latch=True)
         self.inboxes = {name: rospy.Publisher(p.inbox.format(name=name), InfoPacket, queue_size=8)
                         for name in p.receivers}
+        self.mender = Mender()  # an outbox not connected is an agent never heard
         for name in p.agents:
             topic = p.outbox.format(name=name)
-            rospy.Subscriber(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
+            self.mender.subscribe(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "comm_relay", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.link_period), self.tick)
         rospy.loginfo("comm_relay: %s mode, agents %s, delivering to %s%s%s", p.mode, ", ".join(p.agents),

@@ -28,6 +28,7 @@ from bodyguards.msg import InfoPacket
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
+from bodyguards.ros.mending import Mender
 from bodyguards.sim.command import METHODS
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
 
@@ -90,7 +91,8 @@ class OperatorNode:
         self.packet_topic = rospy.resolve_name("packets_in")
         rospy.Subscriber("pose", PoseStamped, self.on_pose, queue_size=1)
         self.rejects = RejectCounter()
-        rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        self.mender = Mender()  # packets_in must never go unheard
+        self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,

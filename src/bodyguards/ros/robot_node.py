@@ -34,6 +34,7 @@ from bodyguards.msg import AdversaryArray, InfoPacket, RobotPlan
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
+from bodyguards.ros.mending import Mender
 from bodyguards.sim.command import METHODS
 
 
@@ -122,7 +123,8 @@ class RobotNode:
         rospy.Subscriber(p.map_topic, OccupancyGrid, self.on_map, queue_size=1)
         rospy.Subscriber(p.detections_topic, AdversaryArray, self.on_detections, queue_size=4)
         self.packet_topic = rospy.resolve_name("packets_in")
-        rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        self.mender = Mender()  # packets_in must never go unheard
+        self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, p.name, p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("%s: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.name, p.method, p.map_frame,
