@@ -13,3 +13,5 @@ bool has_temporary_goal
 geometry_msgs/Point temporary_goal  # [m] the operator's temporary goal (if has_temporary_goal)
 bodyguards/Appointment[] appointments  # the sender's planned ring meetings
 bodyguards/RobotPlan plan           # the sender's own plan (empty robot name for the operator)
+string[] acked                      # agents the sender has packets from ...
+uint32[] acked_seq                  # ... and the seq of the latest of each (same order)

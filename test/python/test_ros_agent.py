@@ -96,6 +96,29 @@ def test_the_operator_knows_only_what_packets_bring_and_replans_on_news():
     assert operator.outgoing(1.6) is not None  # a new contact is answered at once
 
 
+def test_the_operator_acks_what_it_received_and_the_robot_knows_what_the_operator_holds():
+    operator = AgentRuntime("operator", PARAMS, BodyGuardsStrategy(), frame="robot_0/map")
+    operator.set_pose((0.5, 0.5))
+    runtime = robot()
+    first = runtime.outgoing(1.5)
+    operator.receive(first, 1.5)
+    reply = operator.outgoing(1.6)
+    assert reply.acks == {"robot_0": first.seq}
+    runtime.receive(reply, 1.6)
+    view = runtime.view
+    assert view.shared_version == view.knowledge.version  # nothing learnt since: it holds all
+    np.testing.assert_array_equal(view.shared_view.data, view.knowledge.risk_view().data)
+    # The robot maps more; the operator's next packet still acks the old one: it lacks the news.
+    runtime.set_pose((5.5, 0.5))
+    runtime.own_map(ascii_grid(ROWS), 2.0)
+    later = operator.outgoing(4.0)
+    runtime.receive(later, 4.0)
+    assert view.shared_version == -1 and view.knowledge.version != -1
+    held = view.shared_view.data >= 0
+    assert held.sum() < (view.knowledge.risk_view().data >= 0).sum()
+    assert not held[:, 7:].any()  # the right side came after the acked packet
+
+
 def test_knowledge_grows_to_hold_a_larger_map():
     runtime = robot()
     geometry = GridGeometry.of(runtime.view.knowledge.grid)

@@ -35,7 +35,8 @@ def packet() -> Packet:
     news = OperatorNews(3.5, (0.1, 2.1), Plan(((0.3, 2.1), (0.5, 2.3)), "move", (0.5, 2.3)))
     return Packet("robot_1", "", 12, 4.25, "robot_0/map", (0.2, 2.4), grid, cleared,
                   {"adv_2": core.Adversary((0.4, 2.2), 3.0)}, news,
-                  Plan(((0.3, 2.5), (0.5, 2.5)), "return", (0.5, 2.5)), {"robot_2": ((0.7, 2.9), 61.5)})
+                  Plan(((0.3, 2.5), (0.5, 2.5)), "return", (0.5, 2.5)), {"robot_2": ((0.7, 2.9), 61.5)},
+                  {"operator": 7, "robot_0": 11})
 
 
 def test_a_packet_survives_the_wire():
@@ -59,6 +60,7 @@ def test_a_packet_survives_the_wire():
     assert got.appointments.keys() == {"robot_2"}
     assert got.appointments["robot_2"][0] == pytest.approx((0.7, 2.9))
     assert got.appointments["robot_2"][1] == pytest.approx(61.5)
+    assert got.acks == {"operator": 7, "robot_0": 11}
 
 
 def test_a_packet_without_map_or_news_stays_without():
@@ -84,6 +86,8 @@ def _broken(change) -> InfoPacket:
     (lambda m: setattr(m.plan.path, "poses", []), "plan.path"),
     (lambda m: setattr(m.adversaries[0], "risk_range", math.nan), "risk_range"),
     (lambda m: setattr(m, "sender", "robot one"), "sender"),
+    (lambda m: setattr(m, "acked_seq", [7]), "acked: 2 agents but 1 seq"),
+    (lambda m: setattr(m, "acked", ["operator", "the relay"]), "acked: expected"),
 ])
 def test_malformed_messages_raise_packet_errors_naming_the_field(change, message):
     with pytest.raises(PacketError, match=message):

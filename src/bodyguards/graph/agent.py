@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, replace
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -24,12 +24,15 @@ from bodyguards.graph.packets import (
     Packet,
     PacketError,
     apply_packet,
+    incoming_knowledge,
     packet_of,
     reframe_knowledge,
     robot_index,
 )
 from bodyguards.sim.knowledge import Knowledge
 from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
+
+MAX_UNACKED = 16  # a robot's packets kept for the operator's ack (at 2 s apart: the last 32 s)
 
 
 @dataclass(frozen=True)
@@ -94,6 +97,9 @@ class AgentRuntime:
         self._next_plan = -math.inf
         self._next_packet = -math.inf
         self._heard: Dict[str, float] = {}
+        self._received: Dict[str, int] = {}  # the latest seq heard from each agent: our acks
+        # A robot's packets the operator may still ack: seq -> (knowledge version, risk view).
+        self._sent: Dict[int, Tuple[int, core.GridMap]] = {}
         self._cleared_at: Optional[core.Point] = None
         self._since_map: List[core.Point] = []  # poses since the last own map: cleared again with it
 
@@ -217,7 +223,11 @@ class AgentRuntime:
             return 0  # no map anywhere yet: nothing to merge into
         previous = self._heard.get(packet.sender, -math.inf)
         self._heard[packet.sender] = t
+        self._received[packet.sender] = max(self._received.get(packet.sender, 0), packet.seq)
+        version = self.view.knowledge.version
         changed = apply_packet(self.view, packet, self.ids)
+        if packet.sender == OPERATOR and not self.is_operator:
+            self._note_shared(packet, version)
         if t - previous > self.config.contact_timeout:
             self._next_packet = min(self._next_packet, t)  # a new contact: answer at once
         if self.is_operator and changed:
@@ -225,6 +235,28 @@ class AgentRuntime:
         elif not self.is_operator and packet.sender != OPERATOR and t - previous > self.config.event_gap:
             self._next_plan = t  # a meeting: both plan now, from the same knowledge
         return changed
+
+    def _note_shared(self, packet: Packet, version: int) -> None:
+        """What the operator holds, by its packet and its ack of ours (``AgentView.shared_view``).
+
+        The operator holds its own map (the packet) and what this robot's acked packet carried;
+        it holds all this robot knows only if the robot learnt nothing since it sent that packet
+        (``version``: the knowledge's version before the operator's packet was merged).
+        """
+        view = self.view
+        knowledge = view.knowledge
+        geometry = GridGeometry.of(knowledge.grid)
+        held = incoming_knowledge(packet, geometry, self.ids).risk_view().data >= 0
+        acked = packet.acks.get(self.name)
+        sent = self._sent.get(acked) if acked is not None else None
+        if acked is not None:
+            self._sent = {seq: v for seq, v in self._sent.items() if seq > acked}
+        if sent is not None:
+            sent_view = sent[1]
+            held |= warp(sent_view.data, GridGeometry.of(sent_view), Pose2D(), geometry, core.UNKNOWN) >= 0
+        current = knowledge.risk_view()
+        view.shared_view = current.with_data(np.where(held, current.data, core.UNKNOWN).astype(current.data.dtype))
+        view.shared_version = knowledge.version if sent is not None and sent[0] == version else -1
 
     def navigation_reached(self, goal: core.Point) -> None:
         """The navigation stack reports ``goal``, a waypoint of the plan, reached: the plan goes on after it.
@@ -280,8 +312,13 @@ class AgentRuntime:
             return None
         self._next_packet = t + self.config.packet_period
         self._seq += 1
+        acks = dict(self._received)
         if self.view is None:
             news = OperatorNews(t, self.position, Plan((), "wait")) if self.is_operator else None
-            return Packet(self.name, "", self._seq, t, self.frame, self.position, operator_news=news)
+            return Packet(self.name, "", self._seq, t, self.frame, self.position, operator_news=news, acks=acks)
         self.view.position = self.position
-        return packet_of(self.view, t, self._seq, self.frame, self.ids)
+        if not self.is_operator:
+            self._sent[self._seq] = (self.view.knowledge.version, self.view.knowledge.risk_view())
+            while len(self._sent) > MAX_UNACKED:
+                del self._sent[min(self._sent)]
+        return replace(packet_of(self.view, t, self._seq, self.frame, self.ids), acks=acks)

@@ -69,6 +69,8 @@ class Packet:
             when the sender is the operator); None if it has none.
         plan: the sender's own plan.
         appointments: the sender's planned ring meetings: peer name -> (point [m], time [s]).
+        acks: the ``seq`` of the latest packet the sender has received from each agent: it
+            tells a robot what of its own the operator holds (``AgentView.shared_view``).
     """
 
     sender: str
@@ -83,6 +85,7 @@ class Packet:
     operator_news: Optional[OperatorNews] = None
     plan: Plan = field(default_factory=Plan)
     appointments: Dict[str, Tuple[core.Point, float]] = field(default_factory=dict)
+    acks: Dict[str, int] = field(default_factory=dict)
 
     def validate(self) -> None:
         """Raises :class:`PacketError` when a field is out of its domain."""
@@ -110,6 +113,11 @@ class Packet:
             _check_point(f"appointments[{peer}].point", point)
             if not math.isfinite(when):
                 raise PacketError(f"appointments[{peer}].stamp: not finite ({when})", reason="nan")
+        for agent, seq in self.acks.items():
+            if not is_agent(agent):
+                raise PacketError(f"acked: expected 'operator' or 'robot_<i>', got {agent!r}")
+            if isinstance(seq, bool) or not isinstance(seq, int) or seq < 0:
+                raise PacketError(f"acked_seq[{agent}]: expected a packet counter >= 0, got {seq!r}")
         news = self.operator_news
         if news is not None:
             if not math.isfinite(news.time):

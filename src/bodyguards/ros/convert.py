@@ -193,7 +193,15 @@ def packet_msg(packet: Packet) -> InfoPacket:
     msg.plan = robot_plan_msg(packet.sender, packet.plan, packet.position, packet.frame, packet.stamp)
     msg.appointments = [Appointment(peer=peer, point=point_msg(point), stamp=stamp_of(when))
                         for peer, (point, when) in sorted(packet.appointments.items())]
+    msg.acked = sorted(packet.acks)
+    msg.acked_seq = [packet.acks[agent] for agent in msg.acked]
     return msg
+
+
+def _acks_of(msg: InfoPacket) -> dict:
+    if len(msg.acked) != len(msg.acked_seq):
+        raise PacketError(f"acked: {len(msg.acked)} agents but {len(msg.acked_seq)} seq numbers", reason="size")
+    return {str(agent): int(seq) for agent, seq in zip(msg.acked, msg.acked_seq)}
 
 
 def packet_of(msg: InfoPacket, packet_limits: Optional[PacketLimits] = None, now: Optional[float] = None) -> Packet:
@@ -244,6 +252,7 @@ def packet_of(msg: InfoPacket, packet_limits: Optional[PacketLimits] = None, now
             frame=msg.header.frame_id, position=position, grid=grid, cleared=cleared,
             adversaries=adversaries_of(msg.adversaries), operator_news=news, plan=plan,
             appointments={a.peer: (xy(a.point), a.stamp.to_sec()) for a in msg.appointments},
+            acks=_acks_of(msg),
         )
     except PacketError:
         raise
