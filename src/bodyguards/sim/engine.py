@@ -40,7 +40,7 @@ class Event:
     """A communication event: who, where, when; kind "meeting" (robots) or "return" (operator).
 
     ``rule`` says why a robot met the operator: the rule that sent it back
-    (``memory["return_rule"]``: "optimisation", "news", "timer"), or "contact" when it was not
+    (``memory["return_rule"]``: "optimisation", "news", "idle", "search", "timer"), or "contact" when it was not
     on its way back (it came by while exploring, or at the start).
     """
 

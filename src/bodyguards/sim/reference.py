@@ -92,8 +92,12 @@ class ReferenceStrategy:
         # Return when due (a contact resets the clock), or when out of frontiers with news to share.
         # Targets are frontiers of the cleared view: mapped is not enough, the operator needs
         # space cleared of adversaries (seen from within detection range).
-        targets = fill_unknown_holes(robot.knowledge.risk_view(), self.hole_area)
-        path = _nearest_frontier(grid, targets, robot.position, self.min_frontier, robot.index, given_up)
+        view = robot.knowledge.risk_view()
+        path = _nearest_frontier(grid, fill_unknown_holes(view, self.hole_area), robot.position, self.min_frontier,
+                                 robot.index, given_up)
+        if path is None:  # the pockets open to free space (holes.pocket_zones) last
+            path = _nearest_frontier(grid, fill_unknown_holes(view, self.hole_area, sealed_only=True), robot.position,
+                                     self.min_frontier, robot.index, given_up)
         unshared = robot.knowledge.version != memory.get("shared_version")
         if can_return and (due or (path is None and unshared)):
             target = news.plan.target or news.position

@@ -15,7 +15,7 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 
 from bodyguards import core
-from bodyguards.strategy.holes import fill_unknown_holes
+from bodyguards.strategy.holes import fill_unknown_holes, pocket_zones
 
 
 @dataclass(frozen=True)
@@ -80,8 +80,13 @@ def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
     if not params.potential_zones:
         risk = core.risk_regions(view, adversaries) if adversaries else np.zeros(grid.shape, bool)
         return core.SafeMap(np.zeros(grid.shape, bool), risk, core.update_safe(grid, risk=risk))
-    return core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
+    safe = core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
                          min_cluster_size=params.min_cluster_size, sight=view)
+    if grid is view:
+        return safe
+    pockets = pocket_zones(view, grid, params.risk_range)
+    zones = safe.zones | pockets
+    return core.SafeMap(zones, safe.risk, core.update_safe(safe.grid, zones=pockets & ~safe.risk))
 
 
 def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int

@@ -19,6 +19,7 @@ from bodyguards.strategy.frontier_cost import FrontierCost, FrontierWeights, nex
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import plan_operator
 from bodyguards.strategy.operator_estimate import estimate_operator
+from bodyguards.strategy.operator_search import search_plan
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import (
@@ -30,7 +31,12 @@ from bodyguards.strategy.ring_robot import (
     ring_gone,
     ring_meeting,
 )
-from bodyguards.strategy.route_blocker import frontier_gap, nearest_frontier_cell, operator_blocker
+from bodyguards.strategy.route_blocker import (
+    frontier_gap,
+    nearest_frontier_cell,
+    operator_blocker,
+    unfill_blocking_pockets,
+)
 
 
 @dataclass(frozen=True)
@@ -94,9 +100,12 @@ def _index(name: str) -> int:
 
 
 # Why a robot set off to the operator (``memory["return_rule"]``, ``summary.json``'s
-# ``return_events_by_rule``): the return optimisation, or the fallback for a waiting operator.
+# ``return_events_by_rule``): the return optimisation, the fallback for a waiting operator, a
+# robot with nothing left to explore, or a search once the estimate found nobody
+# (``operator_search.SEARCH``).
 RETURN_BY_OPTIMISATION = "optimisation"
 RETURN_BY_NEWS = "news"
+RETURN_WHEN_IDLE = "idle"
 
 
 class BodyGuardsRobot:
@@ -209,6 +218,9 @@ class BodyGuardsRobot:
         view = robot.knowledge.risk_view()
         for hole_area in (p.hole_area, 0.0):
             targets = fill_unknown_holes(view, hole_area) if hole_area > 0 else view
+            if targets is not view and p.clear_blockers:
+                targets = unfill_blocking_pockets(view, targets, robot.knowledge.adversary_list(), operator_position,
+                                                  robot.params.goal, p.risk_range)
             costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
                                         robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
                                         p.min_cluster_size, nav_map=robot.knowledge.grid)
@@ -336,10 +348,13 @@ class BodyGuardsRobot:
         """
         mem = robot.memory
         news = robot.operator_news
-        if news is None or mem.get("stale_news") == news.time or "operator_view" not in mem:
+        if news is None or "operator_view" not in mem:
             return explore
         if robot.knowledge.version == mem.get("shared_version"):
             return explore  # nothing new to tell
+        if mem.get("stale_news") == news.time:
+            # Nobody where the news said; with nothing left to explore, look for the operator.
+            return (search_plan(robot) or explore) if explore.mode == "idle" else explore
         if t < mem.get("next_return_check", -math.inf) and explore.mode != "idle":
             return explore
         mem["next_return_check"] = t + self.params.return_period
@@ -367,17 +382,18 @@ class BodyGuardsRobot:
                 mem["meeting_time"] = best.meeting_time
                 mem["return_rule"] = RETURN_BY_OPTIMISATION
                 return Plan(tuple(prefix) + leg.waypoints, "return", best.meeting_point)
-        if waiting and decision.news_moves and (best is None or decision.should_return):
+        if (waiting and decision.news_moves and (best is None or decision.should_return)) or explore.mode == "idle":
             # The operator waits for news that moves it, and the optimisation found no way to
             # bring it (no feasible pair, or the leg to it or the next appointment fails).
             # Bring it straight (event-triggered, as a fallback), even if that makes the robot
             # late for its next meeting: the operator comes first, and the peer, who cannot be
-            # told, gives up on the meeting after its timeout.
+            # told, gives up on the meeting after its timeout. A robot with nothing left to
+            # explore gives up nothing by bringing what it has, whatever it is worth.
             target = op_path[-1] if op_path else op_position
             leg = core.astar(robot.knowledge.grid, robot.position, target)
             if leg.found:
                 mem["meeting_time"] = t + leg.length / robot.params.robot_speed
-                mem["return_rule"] = RETURN_BY_NEWS
+                mem["return_rule"] = RETURN_BY_NEWS if waiting and decision.news_moves else RETURN_WHEN_IDLE
                 return Plan(leg.waypoints, "return", target)
         return explore
 

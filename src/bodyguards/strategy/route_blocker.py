@@ -14,6 +14,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from bodyguards import core
+from bodyguards.strategy.holes import pocket_zones
 
 
 def frontier_gap(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> float:
@@ -50,6 +51,49 @@ def operator_blocker(view: core.GridMap, adversaries: Sequence[core.Adversary], 
         return None  # safe all the way, or unknown first
     x, y = route.points[stops[0]]
     return float(x), float(y)
+
+
+def unfill_blocking_pockets(view: core.GridMap, targets: core.GridMap, adversaries: Sequence[core.Adversary],
+                            operator: core.Point, goal: core.Point, risk_range: float) -> core.GridMap:
+    """``targets`` (``view`` with its pockets filled) with the pockets that stop the operator unfilled.
+
+    The operator treats a filled pocket as a place an adversary may hide
+    (:func:`~bodyguards.strategy.holes.pocket_zones`). Where such a zone cuts the operator's
+    best route (as in :func:`operator_blocker`, before the route goes on into open unknown
+    space), the pocket must be seen: it becomes a frontier to explore again. Other pockets stay
+    filled, so that robots do not chase every corner their sensor grazed.
+    """
+    pockets = targets.data != view.data
+    if not pockets.any() or not view.contains(operator) or not view.contains(goal):
+        return targets
+    risk = core.risk_regions(view, adversaries) if adversaries else None
+    route = core.astar(view, operator, goal, core.Traversal.UNKNOWN_FREE, blocked=risk)
+    if not route.found:
+        return targets
+    xs, ys = route.cells[:, 0], route.cells[:, 1]
+    open_unknown = np.flatnonzero((view.data[ys, xs] < 0) & ~pockets[ys, xs])
+    end = int(open_unknown[0]) if open_unknown.size else len(xs)
+    if end == 0:
+        return targets
+    walked = route.points[:end]
+    cells = np.argwhere(pockets)[:, ::-1]  # (x, y)
+    centers = view.centers_of(cells)
+    gaps = np.hypot(centers[:, None, 0] - walked[None, :, 0], centers[:, None, 1] - walked[None, :, 1])
+    near = cells[(gaps <= risk_range).any(axis=1)]
+    if not len(near):
+        return targets
+    candidate = targets.data.copy()
+    candidate[near[:, 1], near[:, 0]] = view.data[near[:, 1], near[:, 0]]
+    zones = pocket_zones(view, targets.with_data(candidate), risk_range)
+    hit = zones[ys[:end], xs[:end]]
+    if not hit.any():
+        return targets
+    cut = walked[hit]
+    gaps = np.hypot(centers[:, None, 0] - cut[None, :, 0], centers[:, None, 1] - cut[None, :, 1])
+    seen = cells[(gaps <= risk_range).any(axis=1)]
+    data = targets.data.copy()
+    data[seen[:, 1], seen[:, 0]] = view.data[seen[:, 1], seen[:, 0]]
+    return targets.with_data(data)
 
 
 def nearest_frontier_cell(grid: core.GridMap, frontier: core.Frontier, point: core.Point,

@@ -80,7 +80,8 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
         return is_open(targets, point)
 
     def _explore(self, t: float, robot: AgentView) -> Plan:
-        targets = fill_unknown_holes(robot.knowledge.risk_view(), self.params.hole_area)
+        view = robot.knowledge.risk_view()
+        targets = fill_unknown_holes(view, self.params.hole_area)
         given_up: List[core.Point] = robot.memory.setdefault("given_up", [])
         current = robot.plan
         if current.mode == "explore" and current.target is not None:
@@ -90,6 +91,11 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
             elif current.waypoints and self._still_open(robot, targets, current.target):
                 return current  # keep going: no flip-flopping between targets
         goal = self._choose_target(t, robot, targets, given_up)
+        if goal is None:
+            # Nothing else left: the pockets open to free space, where the operator fears an
+            # adversary may hide (holes.pocket_zones), are explored last.
+            targets = fill_unknown_holes(view, self.params.hole_area, sealed_only=True)
+            goal = self._choose_target(t, robot, targets, given_up)
         if goal is None:
             return Plan((), "idle")
         path = core.astar(robot.knowledge.grid, robot.position, goal)

@@ -1,0 +1,71 @@
+"""Looking for the operator: what a robot with news does once its estimate found nobody.
+
+A return goes to where the robot expects the operator (``operator_estimate``); when nobody is
+there the news is *stale* and the robot explores again. With nothing left to explore, a robot
+that still holds what the operator lacks would stand idle for good, and the operator, waiting
+for that news, with it (seen in the ROS graph with one robot left: 700 s, 2 m apart behind a
+wall). So an idle robot with news searches: it visits, in turn, the places the operator may
+be waiting at (the predicted replan's end, the temporary goal of its news, where the news saw
+it, the corners of its path), and begins again when all were visited.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import List, Optional
+
+from bodyguards import core
+from bodyguards.sim.strategy_api import AgentView, Plan
+
+SEARCH = "search"  # ``memory["return_rule"]`` of a return that is a search
+SEEN_M = 1.0  # a place within this distance [m] of one already searched counts as searched
+
+
+def search_places(robot: AgentView) -> List[core.Point]:
+    """Where the operator may be waiting, most likely first, by its latest news."""
+    news = robot.operator_news
+    if news is None:
+        return []
+    places: List[core.Point] = []
+    replan = robot.memory.get("operator_replan")
+    if replan is not None and replan[0] == news.time and replan[1]:
+        places.append(tuple(replan[1][-1]))
+    if news.plan.target is not None:
+        places.append(tuple(news.plan.target))
+    places.append(tuple(news.position))
+    places.extend(tuple(p) for p in reversed(news.plan.waypoints))
+    unique: List[core.Point] = []
+    for p in places:
+        if all(math.dist(p, q) > SEEN_M for q in unique):
+            unique.append(p)
+    return unique
+
+
+def search_plan(robot: AgentView) -> Optional[Plan]:
+    """A return to the next place not yet searched for this news; None when none is reachable.
+
+    The places searched are ``memory["searched"]`` (with the news they were searched for); a
+    newer news starts the search again.
+    """
+    news = robot.operator_news
+    if news is None:
+        return None
+    mem = robot.memory
+    searched = mem.get("searched")
+    if searched is None or searched[0] != news.time:
+        searched = mem["searched"] = (news.time, [])
+    places = search_places(robot)
+    for _ in range(2):  # the second round begins again once every place was searched
+        for place in places:
+            if any(math.dist(place, q) <= SEEN_M for q in searched[1]):
+                continue
+            searched[1].append(place)
+            if not robot.knowledge.grid.contains(place):
+                continue
+            path = core.astar(robot.knowledge.grid, robot.position, place)
+            if path.found:
+                mem["meeting_time"] = -math.inf  # no appointment: on arrival, give up at once
+                mem["return_rule"] = SEARCH
+                return Plan(path.waypoints, "return", place)
+        searched[1].clear()
+    return None

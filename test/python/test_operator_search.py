@@ -1,0 +1,44 @@
+"""A robot with news and nothing left to explore looks for the operator (strategy.operator_search)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bodyguards.sim.knowledge import Knowledge
+from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+from bodyguards.strategy.operator_search import SEARCH, search_places, search_plan
+from conftest import ascii_grid
+
+PARAMS = MissionParams(goal=(9.5, 0.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
+                       detection_range=8.0, comm_range=5.0, replan_period=2.0, robots=1)
+
+
+def robot_with_news() -> AgentView:
+    grid = ascii_grid(["..........", "..........", ".........."])
+    knowledge = Knowledge(grid, np.zeros(grid.shape), np.ones(grid.shape, bool))
+    view = AgentView("robot_0", 0, (9.5, 2.5), knowledge, PARAMS)
+    view.operator_news = OperatorNews(10.0, (0.5, 0.5), Plan(((2.5, 0.5), (5.5, 1.5)), "move", (5.5, 1.5)))
+    return view
+
+
+def test_the_places_are_the_predicted_goal_the_temporary_goal_where_it_was_and_its_path():
+    view = robot_with_news()
+    view.memory["operator_replan"] = (10.0, ((3.5, 2.5), (7.5, 2.5)))
+    assert search_places(view) == [(7.5, 2.5), (5.5, 1.5), (0.5, 0.5), (2.5, 0.5)]
+    view.memory["operator_replan"] = (9.0, ((7.5, 2.5),))  # a prediction for older news
+    assert search_places(view)[0] == (5.5, 1.5)
+
+
+def test_each_place_is_searched_in_turn_and_then_all_again():
+    view = robot_with_news()
+    targets = []
+    for _ in range(4):
+        plan = search_plan(view)
+        assert plan.mode == "return" and math.dist(plan.waypoints[-1], plan.target) < 1e-9
+        targets.append(plan.target)
+    assert targets == [(5.5, 1.5), (0.5, 0.5), (2.5, 0.5), (5.5, 1.5)]
+    assert view.memory["return_rule"] == SEARCH
+    view.operator_news = OperatorNews(20.0, (4.5, 2.5), Plan((), "wait"))  # newer news: a new search
+    assert search_plan(view).target == (4.5, 2.5)
