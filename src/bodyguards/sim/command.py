@@ -17,7 +17,7 @@ from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.baselines.methods import BASELINES
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
-from bodyguards.strategy.robot import RobotParams
+from bodyguards.strategy.robot_params import RobotParams
 
 METHODS: Dict[str, Callable[[], object]] = {
     "bodyguards": BodyGuardsStrategy,

@@ -12,7 +12,7 @@ import math
 
 from bodyguards.sim.strategy_api import AgentView
 from bodyguards.strategy.operator import OperatorParams, plan_operator
-from bodyguards.strategy.returns import merge_maps
+from bodyguards.strategy.via_estimate import merge_maps
 
 
 def news_moves_operator(t: float, robot: AgentView, params: OperatorParams, estimate) -> bool:

@@ -33,7 +33,9 @@ from ortools.linear_solver import pywraplp
 from bodyguards import core
 from bodyguards.strategy.meeting_lp import solve_meeting_lp
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
+from bodyguards.strategy.return_candidates import arc_lengths, meeting_candidates, polyline, robot_candidates
 from bodyguards.strategy.validation import is_int, is_real
+from bodyguards.strategy.via_estimate import merge_adversaries, merge_maps, via_estimate
 
 Point = core.Point
 
@@ -150,158 +152,6 @@ class ReturnDecision:
         return self.leaves_plan or self.best.objective < self.baseline - self.margin or self.best.wait_time > 0
 
 
-def merge_maps(operator_map: core.GridMap, robot_map: core.GridMap) -> core.GridMap:
-    """The operator's map after an exchange: the robot's known cells, the operator's elsewhere.
-
-    Raises:
-        ValueError: when the two maps differ in shape, resolution or origin.
-    """
-    if operator_map.shape != robot_map.shape:
-        raise ValueError(f"robot_map: shape {robot_map.shape} differs from operator_map's {operator_map.shape}")
-    if operator_map.resolution != robot_map.resolution or operator_map.origin != robot_map.origin:
-        raise ValueError(
-            f"robot_map: geometry (resolution {robot_map.resolution}, origin {robot_map.origin}) differs from "
-            f"operator_map's ({operator_map.resolution}, {operator_map.origin})"
-        )
-    merged = np.where(robot_map.data >= 0, robot_map.data, operator_map.data).astype(np.int8)
-    return operator_map.with_data(np.ascontiguousarray(merged))
-
-
-def _merge_adversaries(*groups: Sequence[core.Adversary]) -> List[core.Adversary]:
-    """The union of adversary lists, first occurrence of each position kept."""
-    seen = set()
-    out = []
-    for group in groups:
-        for adversary in group:
-            key = (float(adversary.position[0]), float(adversary.position[1]))
-            if key not in seen:
-                seen.add(key)
-                out.append(adversary)
-    return out
-
-
-@dataclass(frozen=True)
-class _Estimate:
-    """What ``chi(p, p_g, p_G, M-bar)`` minimised over frontiers needs, computed once per map."""
-
-    safe: core.GridMap
-    rows: np.ndarray
-    cols: np.ndarray
-    goal_via: np.ndarray  # g(f, p_G) at each frontier representative [m]
-    goal_cell: Tuple[int, int]
-    goal_free: bool
-
-    def chi(self, point: Point) -> float:
-        """The operator's estimated distance [m] from ``point`` to ``p_G`` (inf if none)."""
-        return self.best(point)[1]
-
-    def best(self, point: Point) -> Tuple[Optional[Tuple[int, int]], float]:
-        """``eq:temporary-h-goal`` from ``point``: the goal's cell or the best frontier's, and ``chi`` [m]."""
-        d = core.distance_field(self.safe, point)
-        if self.goal_free:
-            direct = d[self.goal_cell[1], self.goal_cell[0]]
-            if math.isfinite(direct):
-                return self.goal_cell, float(direct)
-        if self.rows.size == 0:
-            return None, math.inf
-        via = d[self.rows, self.cols] + self.goal_via
-        k = int(np.argmin(via))
-        if not math.isfinite(via[k]):
-            return None, math.inf
-        return (int(self.cols[k]), int(self.rows[k])), float(via[k])
-
-    def moves_from(self, point: Point) -> bool:
-        """True when an operator standing at ``point`` would head for somewhere else."""
-        cell, _ = self.best(point)
-        if cell is None:
-            return False
-        px, py = self.safe.cell_of(point, "operator_path")
-        return max(abs(cell[0] - px), abs(cell[1] - py)) > 1
-
-
-def _estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal: Point,
-              params: ReturnParams) -> _Estimate:
-    """``M-bar`` of ``eq:map-update`` for ``view`` and the goal-side terms of ``chi``."""
-    safe = safe_operator_map(view, adversaries, params.operator_params()).grid
-    gx, gy = safe.cell_of(goal, "goal")
-    fronts = core.frontiers(safe, min_cluster_size=params.min_cluster_size)
-    reps = np.array([f.representative_cell for f in fronts], dtype=np.intp).reshape(-1, 2)
-    rows, cols = reps[:, 1], reps[:, 0]
-    if fronts:
-        g_goal = core.distance_field(safe, goal, core.Traversal.UNKNOWN_FREE)
-        goal_via = g_goal[rows, cols]
-    else:
-        goal_via = np.empty(0, dtype=np.float64)
-    goal_free = bool(safe.known_free()[gy, gx])
-    return _Estimate(safe, rows, cols, goal_via, (gx, gy), goal_free)
-
-
-def _polyline(start: Point, path: Sequence[Point], name: str) -> np.ndarray:
-    """``(N + 1, 2)`` array ``[start, *path]``, checked finite."""
-    try:
-        pts = np.array([tuple(start), *(tuple(p) for p in path)], dtype=np.float64).reshape(-1, 2)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a sequence of (x, y) points in metres") from None
-    if not np.isfinite(pts).all():
-        raise ValueError(f"{name}: points must be finite")
-    return pts
-
-
-def _arcs(pts: np.ndarray) -> np.ndarray:
-    """Cumulative arc length [m] at each vertex of a polyline."""
-    return np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))))
-
-
-def _spread(n: int, budget: int) -> List[int]:
-    """``budget`` of ``range(n)`` spread evenly (bin centres), or all of them."""
-    if n <= budget:
-        return list(range(n))
-    return [(2 * j + 1) * n // (2 * budget) for j in range(budget)]
-
-
-def _robot_candidates(arcs: np.ndarray, spacing: float, budget: int) -> List[int]:
-    """Vertex indices ``p'_r``: 0, the first vertex past each multiple of ``spacing``, the last."""
-    last = arcs.size - 1
-    picked = []
-    for k in range(1, last):
-        if math.floor(arcs[k] / spacing) > math.floor(arcs[k - 1] / spacing):
-            picked.append(k)
-    if last == 0:
-        return [0]
-    return [0] + [picked[j] for j in _spread(len(picked), budget - 2)] + [last]
-
-
-def _meeting_candidates(pts: np.ndarray, arcs: np.ndarray, spacing: float, budget: int,
-                        free: np.ndarray, grid: core.GridMap) -> List[Tuple[Point, float]]:
-    """``(p_com, arc)`` every ``spacing`` metres along the operator plan, its end last.
-
-    A point interpolated onto a cell the operator's safe map does not hold free (a segment
-    grazing a corner) moves to the nearer end of its segment.
-    """
-    total = float(arcs[-1])
-    samples = []
-    m = 1
-    while m * spacing < total - 1e-9:
-        s = m * spacing
-        k = int(np.searchsorted(arcs, s, side="right")) - 1
-        k = min(max(k, 0), arcs.size - 2)
-        seg = arcs[k + 1] - arcs[k]
-        u = (s - arcs[k]) / seg if seg > 0 else 0.0
-        point = pts[k] + u * (pts[k + 1] - pts[k])
-        xy = (float(point[0]), float(point[1]))
-        on_free = False
-        if grid.contains(xy):
-            cx, cy = grid.cell_of(xy)
-            on_free = bool(free[cy, cx])
-        if not on_free:
-            j = k if u < 0.5 else k + 1
-            point, s = pts[j], float(arcs[j])
-        samples.append(((float(point[0]), float(point[1])), float(s)))
-        m += 1
-    goal = (float(pts[-1][0]), float(pts[-1][1]))
-    return [samples[j] for j in _spread(len(samples), budget - 1)] + [(goal, total)]
-
-
 def optimize_return(
     t: float,
     robot_position: Point,
@@ -373,22 +223,23 @@ def optimize_return(
     for name, speed in (("v_r", v_r), ("v_h", v_h)):
         if not (is_real(speed) and math.isfinite(speed) and speed > 0):
             raise ValueError(f"{name}: must be a finite speed > 0 [m/s], got {speed!r}")
-    robot_pts = _polyline(robot_position, robot_path, "robot_path")
-    operator_pts = _polyline(operator_position, operator_path, "operator_path")
+    robot_pts = polyline(robot_position, robot_path, "robot_path")
+    operator_pts = polyline(operator_position, operator_path, "operator_path")
     merged = merge_maps(operator_view, robot_view)
 
     before = safe_operator_map(operator_view, list(operator_adversaries), params.operator_params()).grid
-    after = _estimate(merged, _merge_adversaries(operator_adversaries, robot_adversaries), goal, params)
+    after = via_estimate(merged, merge_adversaries(operator_adversaries, robot_adversaries), goal,
+                         params.operator_params())
 
-    operator_arcs = _arcs(operator_pts)
+    operator_arcs = arc_lengths(operator_pts)
     temporary_goal = (float(operator_pts[-1][0]), float(operator_pts[-1][1]))
     news_moves = after.moves_from(temporary_goal)
 
-    robot_arcs = _arcs(robot_pts)
-    robot_idx = _robot_candidates(robot_arcs, params.spacing, params.max_robot_candidates)
+    robot_arcs = arc_lengths(robot_pts)
+    robot_idx = robot_candidates(robot_arcs, params.spacing, params.max_robot_candidates)
     robot_cells = [robot_nav.cell_of((float(robot_pts[k][0]), float(robot_pts[k][1])), "robot_path")
                    for k in robot_idx]
-    meetings = _meeting_candidates(operator_pts, operator_arcs, params.spacing, params.max_meeting_candidates,
+    meetings = meeting_candidates(operator_pts, operator_arcs, params.spacing, params.max_meeting_candidates,
                                    before.known_free(), before)
     last_meeting = len(meetings) - 1
     last_robot = len(robot_idx) - 1

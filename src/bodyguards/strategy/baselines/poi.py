@@ -21,7 +21,7 @@ from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView
 from bodyguards.strategy.baselines.exploration import Candidate, ExplorationRobot, near_any
 from bodyguards.strategy.returns import ReturnParams
-from bodyguards.strategy.robot import RobotParams
+from bodyguards.strategy.robot_params import RobotParams
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from bodyguards import core
 from bodyguards.sim.strategy_api import AgentView
 from bodyguards.strategy.baselines.exploration import ExplorationRobot, near_any, visible_unknown
 from bodyguards.strategy.returns import ReturnParams
-from bodyguards.strategy.robot import RobotParams
+from bodyguards.strategy.robot_params import RobotParams
 
 _SCALE = 100.0  # routing costs are integers: centimetres
 

@@ -1,0 +1,52 @@
+"""Parameters of the BodyGuards robot strategy, with their defaults."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from bodyguards.strategy.frontier_cost import FrontierWeights
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """Parameters of the robot strategy.
+
+    Attributes:
+        weights: ``w1``, ``w2`` of ``eq:next-frontier``.
+        risk_range: radius of potential risk zones [m].
+        sample_step: boundary sampling of the zones [m].
+        min_cluster_size: frontier clusters smaller than this are ignored [cells].
+        hole_area: unknown pockets up to this area are obstacles [m^2].
+        switch_margin: ``eq:update_frontier``: take a new frontier only when its cost is lower
+            than the current one's by this much [m].
+        peer_radius: frontiers this close to another robot's target [m] ...
+        peer_penalty: ... cost this much more [m], so that robots spread.
+        meeting_timeout: how long past the planned meeting time a robot waits [s].
+        return_period: how often the return optimisation runs [s].
+        peer_plan_timeout: a peer's plan heard longer ago than this no longer counts [s].
+        ring: plan ring meetings with the two ring neighbours (``subsubsec:ring``). Off by
+            default for now: as tuned, waiting for appointments slows missions down.
+        ring_horizon: a ring meeting is planned at least this far ahead [s]; the time the
+            tailing plan leaves is explored (``eq:update_frontier``).
+        clear_blockers: a frontier whose potential risk zone first cuts the operator's best
+            route to the goal costs only the robot's travel (:func:`operator_blocker`).
+        late_allowance: a return may make the robot this late for its next ring meeting [s]
+            (its peer waits ``meeting_timeout`` for it); later returns move the meeting only
+            when deciding at a meeting (``eq:return-event``).
+    """
+
+    weights: FrontierWeights = field(default_factory=FrontierWeights)
+    risk_range: float = 3.0
+    sample_step: float = 0.4
+    min_cluster_size: int = 3
+    hole_area: float = 0.3
+    switch_margin: float = 2.0
+    peer_radius: float = 4.0
+    peer_penalty: float = 20.0
+    meeting_timeout: float = 30.0
+    return_period: float = 8.0
+    peer_plan_timeout: float = 60.0
+    ring: bool = False
+    ring_horizon: float = 60.0
+    late_allowance: float = 15.0
+    clear_blockers: bool = True
