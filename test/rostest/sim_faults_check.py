@@ -22,7 +22,8 @@ from bodyguards.msg import FailedRobots
 from mission_end import MissionEnd
 from nav_msgs.msg import Odometry
 
-TIME_OFFSET_S = 1.0  # sim_node: ROS time = mission time + 1 s
+from bodyguards.record.stamps import TIME_OFFSET_S  # sim_node: ROS time = mission time + this
+
 IN_FLIGHT_S = 1.0  # simulated time the relay's latest /comm/counts may take to reach sim_node
 
 

@@ -29,6 +29,7 @@ from bodyguards.graph.packets import (
     reframe_knowledge,
     robot_index,
 )
+from bodyguards.sim.comm import EVENT_GAP_S
 from bodyguards.sim.knowledge import Knowledge
 from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
 
@@ -52,7 +53,7 @@ class RuntimeConfig:
     plan_period: float = 2.0
     packet_period: float = 2.0
     contact_timeout: float = 3.0
-    event_gap: float = 10.0
+    event_gap: float = EVENT_GAP_S
     waypoint_tolerance: float = 0.05
     sense_step: float = 0.05
 

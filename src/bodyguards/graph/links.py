@@ -18,6 +18,7 @@ from typing import Dict, Generic, List, Mapping, Optional, Tuple, TypeVar
 from bodyguards import core
 from bodyguards.graph.packets import OPERATOR
 from bodyguards.sim import comm
+from bodyguards.sim.comm import EVENT_GAP_S
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
 
@@ -128,7 +129,7 @@ class ContactTracker:
     event only after a real gap; this does the same.
     """
 
-    def __init__(self, gap: float = 10.0):
+    def __init__(self, gap: float = EVENT_GAP_S):
         self.gap = gap
         self._last: Dict[Tuple[str, str], float] = {}
 

@@ -25,13 +25,13 @@ import numpy as np
 from rosbags.rosbag1 import Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
+from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.sim.engine import Simulation
 
 MSG_DIR = Path(__file__).resolve().parents[3] / "msg"
 FRAME = "map"
 FILE_HEADER_POS = 13  # after "#ROSBAG V2.0\n"
 FILE_HEADER_PADDING = 4096  # rosbag pads the file header record's data to this many bytes
-TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": mission time t is stamped t + 1 s
 
 
 def _typestore():

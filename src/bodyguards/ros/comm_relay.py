@@ -42,6 +42,7 @@ from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
 from bodyguards.ros.mending import Mender
+from bodyguards.sim.comm import EVENT_GAP_S
 
 
 @dataclass(frozen=True)
@@ -98,7 +99,7 @@ def read_params() -> RelayParams:
         quality_threshold=params.get("quality_threshold", 0.0, float),
         link_timeout=params.get("link_timeout", 2.0, float, minimum=0.0),
         link_period=params.get("link_period", 0.5, float, minimum=0.01),
-        event_gap=params.get("event_gap", 10.0, float, minimum=0.0),
+        event_gap=params.get("event_gap", EVENT_GAP_S, float, minimum=0.0),
         log_path=params.get("log_path", "", str),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),

@@ -47,6 +47,7 @@ from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.sim_world import Navigation, SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts
+from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
@@ -56,7 +57,6 @@ from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation
 from bodyguards.world.faults import FaultSpec, parse_failures, with_overrides
 
-TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": mission time t is ROS time t + 1 s, as in the bags
 PLATFORMS = ("kinematic", "stage")
 
 

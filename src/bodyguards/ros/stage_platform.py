@@ -38,13 +38,12 @@ from bodyguards.platform.diff_drive import DiffDrive, DriveLimits, DriveState
 from bodyguards.platform.footprint import Footprint
 from bodyguards.platform.laser import Laser
 from bodyguards.platform.stage_setup import RobotSpec, StageSetup, load_setup
+from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.platform_util import transform_msg
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
-
-TIME_OFFSET_S = 1.0  # ROS time 0 means "unset": simulated time starts here, as sim_node's
 
 
 @dataclass(frozen=True)

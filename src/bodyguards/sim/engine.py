@@ -60,7 +60,7 @@ class SimConfig:
     exchange_period: float = 2.0    # [s] between repeated exchanges of agents still in contact
     time_limit: float = 3600.0      # [s]
     history_period: float = 5.0     # [s] between samples of the explored-area timeline
-    event_gap: float = 10.0         # [s] out of contact this long before a new contact is a new event
+    event_gap: float = comm.EVENT_GAP_S  # [s] out of contact this long before a new contact is a new event
     stranded_after: float = 10.0    # [s] at rest with no robot left working before the mission is stranded
     end_on_violation: bool = False  # end the mission ``violated`` at the operator's first safety violation
 
