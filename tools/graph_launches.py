@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""Launches the whole ROS graph (sim.launch) once per seed and counts the missions that reach the goal.
+
+    tools/graph_launches.py --mission cave --robots 3 --seeds 0-19 [--rate 10] [--platform kinematic]
+                            [--timeout 900] [--out /tmp/graph_launches]
+
+Each launch runs `roslaunch bodyguards sim.launch mission:=M robots:=N seed:=S rate:=R exit:=true
+out:=OUT/M_N_S` and is judged by its summary.json (status, safety violations, reach time). One
+line per launch, then `reached K of N launches` (exit status 0 only when all reached safely).
+Needs the catkin setup sourced (`source build/devel/setup.bash`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def seed_range(text: str) -> list:
+    """``"0-19"`` or ``"3"`` or ``"1,4,7"`` as a list of seeds."""
+    seeds = []
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        try:
+            seeds.extend(range(int(lo), int(hi or lo) + 1))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"--seeds: expected e.g. 0-19 or 1,4,7, got {text!r}") from None
+    return seeds
+
+
+def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path, timeout: float) -> dict:
+    """One launch; its summary.json, or a status saying why there is none."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "summary.json").unlink(missing_ok=True)
+    command = ["roslaunch", "bodyguards", "sim.launch", f"mission:={mission}", f"robots:={robots}", f"seed:={seed}",
+               f"rate:={rate:g}", f"platform:={platform}", "exit:=true", f"out:={out}"]
+    t0 = time.monotonic()
+    try:
+        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=timeout, check=False)
+    except subprocess.TimeoutExpired:
+        return {"status": f"no end within {timeout:g} s wall"}
+    summary = out / "summary.json"
+    if not summary.exists():
+        return {"status": "no summary.json"}
+    result = json.loads(summary.read_text())
+    result["wall_s"] = time.monotonic() - t0
+    return result
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--mission", default="cave")
+    parser.add_argument("--robots", type=int, default=3)
+    parser.add_argument("--seeds", type=seed_range, default=seed_range("0-19"))
+    parser.add_argument("--rate", type=float, default=10.0)
+    parser.add_argument("--platform", choices=("kinematic", "stage"), default="kinematic")
+    parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds per launch")
+    parser.add_argument("--out", type=Path, default=Path("/tmp/graph_launches"))
+    args = parser.parse_args(argv)
+    reached = 0
+    for seed in args.seeds:
+        r = launch(args.mission, args.robots, seed, args.rate, args.platform,
+                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout)
+        ok = r.get("status") == "reached" and r.get("safety_violations", 1) == 0
+        reached += ok
+        reach = r.get("reach_time_s")
+        print(f"{args.mission} robots {args.robots} seed {seed}: {r.get('status')}"
+              f"{f', reach {reach:.1f} s' if reach is not None else ''}"
+              f", violations {r.get('safety_violations', '-')}, wall {r.get('wall_s', 0):.0f} s", flush=True)
+    print(f"reached {reached} of {len(args.seeds)} launches")
+    return 0 if reached == len(args.seeds) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
