@@ -18,7 +18,7 @@ find_package(pybind11 REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES Adversary.msg Appointment.msg AdversaryArray.msg CommEvent.msg Frontier.msg FrontierArray.msg
-  RobotPlan.msg InfoPacket.msg LinkState.msg LinkCounts.msg FailedRobots.msg)
+  RobotPlan.msg InfoPacket.msg LinkState.msg LinkCounts.msg FailedRobots.msg PlanningTimes.msg)
 add_service_files(FILES PlanPath.srv GetFrontiers.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
 

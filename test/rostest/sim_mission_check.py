@@ -60,6 +60,9 @@ class SimMissionTest(unittest.TestCase):
         self.assertGreater(summary["operator_received_area_m2"], 0.0)
         self.assertGreater(summary["explored_area_m2"], 0.0)
         self.assertGreaterEqual(summary["return_events"], 1)
+        # The agent nodes report their planner calls: the summary has them as the embedded one does.
+        self.assertGreater(summary["planning_ms"]["robot_cycle"]["calls"], 0)
+        self.assertGreater(summary["planning_ms"]["operator"]["calls"], 0)
         self.assertIn("return", seen["events"], "the relay reported no return event on /comm/events")
         self.assertIn("explore", seen["modes"])
         records = [json.loads(line) for line in (out / "relay_log.jsonl").read_text().splitlines()]

@@ -24,11 +24,13 @@ from visualization_msgs.msg import MarkerArray
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits, RejectCounter
-from bodyguards.msg import InfoPacket
+from bodyguards.graph.planning_times import TimingOutbox
+from bodyguards.msg import InfoPacket, PlanningTimes
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.ros.mending import Mender
+from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.sim.command import METHODS
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
 
@@ -91,6 +93,8 @@ class OperatorNode:
         self.packet_topic = rospy.resolve_name("packets_in")
         rospy.Subscriber("pose", PoseStamped, self.on_pose, queue_size=1)
         self.rejects = RejectCounter()
+        self.pub_times = rospy.Publisher(PLANNING_TIMES_TOPIC, PlanningTimes, queue_size=8)
+        self.timing_outbox = TimingOutbox(self.runtime.timings)
         self.mender = Mender()  # packets_in must never go unheard
         self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
@@ -137,8 +141,11 @@ class OperatorNode:
             if view is not None:
                 self.pub_markers.publish(self._markers(t))
             packet = self.runtime.outgoing(t)
+            kinds, ms = self.timing_outbox.take()
         if packet is not None:
             self.pub_packets.publish(convert.packet_msg(packet))
+        if kinds:
+            self.pub_times.publish(PlanningTimes(agent="operator", kinds=kinds, ms=ms))
 
     def _publish_maps(self, t: float) -> None:
         knowledge = self.runtime.view.knowledge

@@ -17,6 +17,7 @@ from bodyguards.ros.convert import pose2d_of_transform, yaw_quaternion
 from bodyguards.sim.strategy_api import MissionParams
 
 BRIEFING_NS = "/mission"
+PLANNING_TIMES_TOPIC = "/mission/planning_times"  # agent nodes -> sim_node: summary.json's planning_ms
 
 
 class ParamError(ValueError):

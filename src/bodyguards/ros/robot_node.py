@@ -30,11 +30,13 @@ from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.following import next_goal
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits, RejectCounter
-from bodyguards.msg import AdversaryArray, InfoPacket, RobotPlan
+from bodyguards.graph.planning_times import TimingOutbox
+from bodyguards.msg import AdversaryArray, InfoPacket, PlanningTimes, RobotPlan
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.ros.mending import Mender
+from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.sim.command import METHODS
 
 
@@ -117,6 +119,8 @@ class RobotNode:
         self.pub_map = rospy.Publisher("merged_map", OccupancyGrid, **latched)
         self.pub_adversaries = rospy.Publisher("adversaries", AdversaryArray, **latched)
         self.pub_packets = rospy.Publisher("packets_out", InfoPacket, queue_size=4)
+        self.pub_times = rospy.Publisher(PLANNING_TIMES_TOPIC, PlanningTimes, queue_size=8)
+        self.timing_outbox = TimingOutbox(self.runtime.timings)
         self.move_base = actionlib.ActionClient(p.move_base, MoveBaseAction)
         self.handle = None
         self.outcomes: deque = deque()
@@ -235,8 +239,11 @@ class RobotNode:
             self._drive()
             self._publish(t)
             packet = self.runtime.outgoing(t)
+            kinds, ms = self.timing_outbox.take()
         if packet is not None:
             self.pub_packets.publish(convert.packet_msg(packet))
+        if kinds:
+            self.pub_times.publish(PlanningTimes(agent=self.p.name, kinds=kinds, ms=ms))
 
     def _publish(self, t: float) -> None:
         view = self.runtime.view

@@ -45,11 +45,13 @@ from std_msgs.msg import Bool, String
 from bodyguards import core
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
+from bodyguards.graph.planning_times import add_report, check_report
 from bodyguards.graph.sim_world import Navigation, SimWorld
-from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts
+from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
+from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
 from bodyguards.sim.command import METHODS, format_summary
 from bodyguards.sim.engine import SimConfig
@@ -201,6 +203,7 @@ class SimNode:
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
         rospy.Subscriber("/comm/counts", LinkCounts, self.on_counts, queue_size=4)
+        rospy.Subscriber(PLANNING_TIMES_TOPIC, PlanningTimes, self.on_planning_times, queue_size=32)
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
@@ -288,6 +291,16 @@ class SimNode:
         """The relay's running totals: its lost delivery attempts are the lost exchanges."""
         with self.lock:  # totals only grow; max() keeps a reordered older total from counting
             self.world.sim.faults.lost_exchanges = max(self.world.sim.faults.lost_exchanges, msg.lost)
+
+    def on_planning_times(self, msg: PlanningTimes) -> None:
+        """An agent node's planner call durations: the summary's ``planning_ms``."""
+        why = check_report(msg.agent, msg.kinds, msg.ms)
+        if why:
+            rospy.logwarn_throttle(10.0, "%s: malformed report from %s: %s; ignored", PLANNING_TIMES_TOPIC,
+                                   caller(msg), why)
+            return
+        with self.lock:
+            add_report(self.world.sim.timings, msg.kinds, msg.ms)
 
     # ---- the loop -----------------------------------------------------------------------
     def _apply_requests(self) -> None:
