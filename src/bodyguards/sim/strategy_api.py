@@ -19,7 +19,8 @@ class Plan:
 
     Attributes:
         waypoints: polyline to follow from the current position [m]; empty = stay.
-        mode: what the agent is doing ("explore", "return", "wait", "move", "idle").
+        mode: what the agent is doing: a robot "explore", "return", "ring" (to a ring meeting),
+            "wait", "idle" or "failed" (set by the simulator); the operator "move" or "wait".
         target: the plan's goal point [m] (the operator's temporary goal), if any.
         estimate: the operator's estimated remaining distance to the goal [m], if known.
     """

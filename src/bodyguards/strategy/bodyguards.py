@@ -13,8 +13,9 @@ from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
 class BodyGuardsStrategy:
     """Risk-aware operator and dual-mode robots with optimised return events.
 
-    Robots that meet exchange maps, adversaries and plans whenever ``eq:com`` holds; planned
-    ring meetings (``subsubsec:ring``) are not part of this strategy yet.
+    Robots that meet exchange maps, adversaries and plans whenever ``eq:com`` holds. Planned
+    ring meetings (``subsubsec:ring``) are ``RobotParams.ring`` (``--method bodyguards-ring``),
+    off by default: as measured (README), they do not yet pay.
     """
 
     name = "bodyguards"
