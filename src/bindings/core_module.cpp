@@ -274,6 +274,15 @@ PYBIND11_MODULE(_core, m) {
     return adoptMask(std::move(mask), g.view);
   }, py::arg("grid"), py::arg("adversary_cells"), py::arg("risk_ranges"));
 
+  m.def("pocket_zones", [](const PyGrid& filled, const PyGrid& sight, double risk_range) {
+    Mask mask;
+    {
+      py::gil_scoped_release release;
+      mask = pocketZones(filled.view, sight.view, risk_range);
+    }
+    return adoptMask(std::move(mask), filled.view);
+  }, py::arg("filled"), py::arg("sight"), py::arg("risk_range"));
+
   auto zoneConfig = [](double risk_range, double sample_step, bool ignore_border, int min_cluster_size) {
     RiskZoneConfig cfg;
     cfg.risk_range = risk_range;

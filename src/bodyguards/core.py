@@ -349,7 +349,8 @@ def safe_map(
 
     ``sight``: the map whose obstacles block the adversaries' sight for ``D_h`` (default
     ``grid``), on the same cells: a map with small unknown pockets filled as obstacles to walk
-    passes the unfilled one, since an adversary sees through a pocket that may be free.
+    passes the unfilled one, since an adversary sees through a pocket that may be free; and
+    one may stand in it, so ``Z_h`` then also holds the filled cells' line-of-sight discs.
     """
     cells, ranges = _adversary_arrays(grid, adversaries)
     zones, risk, safe = _core.safe_map(

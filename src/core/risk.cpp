@@ -99,6 +99,28 @@ std::vector<std::int8_t> updateSafe(const GridView& grid, MaskView zones, MaskVi
   return out;
 }
 
+Mask pocketZones(const GridView& filled, const GridView& sight, double risk_range) {
+  if (sight.width() != filled.width() || sight.height() != filled.height()) {
+    throw CoreError("sight: " + std::to_string(sight.width()) + " x " + std::to_string(sight.height()) +
+                    " cells, the filled map has " + std::to_string(filled.width()) + " x " +
+                    std::to_string(filled.height()));
+  }
+  if (!(risk_range > 0.0) || !std::isfinite(risk_range)) {
+    throw CoreError("risk_range: must be finite and > 0 [m], got " + std::to_string(risk_range));
+  }
+  std::vector<AdversaryCell> pockets;
+  for (int y = 0; y < filled.height(); ++y) {
+    for (int x = 0; x < filled.width(); ++x) {
+      const std::size_t i = filled.index(x, y);
+      if (sight.data()[i] < 0 && filled.data()[i] >= 0) pockets.push_back({{x, y}, risk_range});
+    }
+  }
+  if (pockets.empty()) return Mask(filled.size(), 0);
+  Mask out = riskRegions(sight, pockets);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = filled.isFree(i) ? out[i] : 0;  // Z_h is known free space
+  return out;
+}
+
 SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& adversaries,
                        const RiskZoneConfig& zone_config,
                        const UpdateSafeConfig& update_config, const GridView* sight) {
@@ -109,6 +131,10 @@ SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& a
   }
   SafeMap m;
   m.zones = potentialRiskZones(grid, zone_config);
+  if (sight != nullptr) {
+    const Mask pockets = pocketZones(grid, *sight, zone_config.risk_range);
+    for (std::size_t i = 0; i < m.zones.size(); ++i) m.zones[i] = m.zones[i] | pockets[i];
+  }
   m.risk = riskRegions(sight != nullptr ? *sight : grid, adversaries);
   m.grid = updateSafe(grid, MaskView{m.zones.data()}, MaskView{m.risk.data()}, update_config);
   return m;

@@ -163,3 +163,32 @@ TEST(PotentialRiskZones, SmallFrontierClustersCanBeIgnored) {
   cfg.min_cluster_size = 0;
   EXPECT_THROW(cfg.validate(), CoreError);
 }
+
+TEST(PocketZones, AFilledPocketMaySeeOutButNotThroughWalls) {
+  // bench safety mission 719: an adversary stood in a one-cell pocket against a wall.
+  const AsciiGrid seen({
+      "#########",
+      "#...?...#",
+      "####.####",
+      "#########",
+  });
+  const AsciiGrid filled({
+      "#########",
+      "#...#...#",
+      "####.####",
+      "#########",
+  });
+  const Mask z = pocketZones(filled.view(), seen.view(), 2.0);
+  const GridView g = filled.view();
+  EXPECT_TRUE(z[g.index(3, 1)]);    // beside the pocket, in its sight
+  EXPECT_TRUE(z[g.index(5, 1)]);
+  EXPECT_TRUE(z[g.index(4, 2)]);
+  EXPECT_FALSE(z[g.index(4, 1)]);   // the pocket itself is no known free space
+  EXPECT_FALSE(z[g.index(1, 1)]);   // out of range
+  EXPECT_EQ(countSet(pocketZones(seen.view(), seen.view(), 2.0)), 0);  // nothing filled
+  const GridView sight = seen.view();
+  const SafeMap sm = computeSafeMap(filled.view(), {}, RiskZoneConfig{}, {}, &sight);
+  EXPECT_TRUE(sm.zones[g.index(3, 1)]);
+  EXPECT_EQ(sm.grid[g.index(3, 1)], kUnknown);
+  EXPECT_THROW(pocketZones(filled.view(), seen.view(), 0.0), CoreError);
+}

@@ -61,11 +61,19 @@ struct SafeMap {
   std::vector<std::int8_t> grid;   ///< the safe map, same shape as the input
 };
 
+/// @brief Where an adversary hidden in a filled pocket could see (E6 in the README).
+/// @param filled the map with small unknown pockets filled as obstacles.
+/// @param sight the same map before filling, on the same cells.
+/// @return the known free cells of @p filled in the line-of-sight discs on @p sight, of
+///   @p risk_range [m], of every cell unknown in @p sight and known in @p filled: a one-cell
+///   pocket can hold a point adversary.
+Mask pocketZones(const GridView& filled, const GridView& sight, double risk_range);
+
 /// @brief Z_h, D_h and UpdateSafe of @p grid in one call.
 /// @param sight the map whose obstacles block the adversaries' sight for D_h, on the same
 ///   cells as @p grid (nullptr: @p grid itself). A map whose small unknown pockets were filled
 ///   as obstacles to walk gives them here unfilled: a pocket may be free, and an adversary sees
-///   through it.
+///   through it; and one may hide in it, so Z_h also holds pocketZones(@p grid, @p sight).
 SafeMap computeSafeMap(const GridView& grid, const std::vector<AdversaryCell>& adversaries,
                        const RiskZoneConfig& zone_config = {},
                        const UpdateSafeConfig& update_config = {},

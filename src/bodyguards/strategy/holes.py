@@ -48,15 +48,12 @@ def pocket_zones(view: core.GridMap, filled: core.GridMap, risk_range: float) ->
     is a point here and a one-cell pocket can hold it (``bench safety`` mission 719: an
     adversary in the one uncleared cell against a wall, its disc otherwise cleared, and the
     operator walked in). So each filled cell counts as a possible adversary, its disc judged
-    by sight on ``view`` (the unfilled map: it sees through unknown space).
+    by sight on ``view`` (the unfilled map: it sees through unknown space). The C++ core's
+    ``pocketZones``, which ``core.safe_map(..., sight=view)`` adds to ``Z_h``.
 
     Args:
         view: the map before filling.
         filled: :func:`fill_unknown_holes` of it.
         risk_range: the adversaries' risk range [m].
     """
-    cells = np.argwhere(filled.data != view.data)  # (y, x)
-    if not len(cells):
-        return np.zeros(view.shape, bool)
-    centers = view.centers_of(cells[:, ::-1])
-    return core.risk_regions(view, [core.Adversary((float(x), float(y)), risk_range) for x, y in centers])
+    return _core.pocket_zones(filled._grid, view._grid, float(risk_range))

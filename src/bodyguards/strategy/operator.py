@@ -15,7 +15,7 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 
 from bodyguards import core
-from bodyguards.strategy.holes import fill_unknown_holes, pocket_zones
+from bodyguards.strategy.holes import fill_unknown_holes
 
 
 @dataclass(frozen=True)
@@ -73,20 +73,16 @@ def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
     Small unknown pockets are filled as obstacles to walk and to give no frontier, but the known
     risk regions are judged by sight on ``view`` itself: a pocket may well be free, and an
     adversary sees through it (found by ``bench safety``: a filled 2-cell pocket hid part of a
-    known adversary's disc). With ``params.potential_zones`` off, ``Z_h`` is empty and only
-    known risk regions are unsafe.
+    known adversary's disc), and one may hide in it: with ``sight`` the core adds the pockets'
+    zones (:func:`~bodyguards.strategy.holes.pocket_zones`) to ``Z_h``. With
+    ``params.potential_zones`` off, ``Z_h`` is empty and only known risk regions are unsafe.
     """
     grid = fill_unknown_holes(view, params.hole_area)
     if not params.potential_zones:
         risk = core.risk_regions(view, adversaries) if adversaries else np.zeros(grid.shape, bool)
         return core.SafeMap(np.zeros(grid.shape, bool), risk, core.update_safe(grid, risk=risk))
-    safe = core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
+    return core.safe_map(grid, adversaries, risk_range=params.risk_range, sample_step=params.sample_step,
                          min_cluster_size=params.min_cluster_size, sight=view)
-    if grid is view:
-        return safe
-    pockets = pocket_zones(view, grid, params.risk_range)
-    zones = safe.zones | pockets
-    return core.SafeMap(zones, safe.risk, core.update_safe(safe.grid, zones=pockets & ~safe.risk))
 
 
 def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int
