@@ -120,3 +120,11 @@ def test_bench_ends_a_mission_at_its_first_violation_the_same_as_the_full_run():
     assert row["safety_violations"] == 1 and row["reach_time_s"] is None
     assert row["sim_time_s"] == pytest.approx(first[0]) and row["sim_time_s"] < full.t
     assert "--end-on-violation" in replay_command(row).split()
+
+
+def test_mission_719_an_adversary_in_a_one_cell_pocket_is_kept_away_from():
+    """The adversary of generated mission 719 stands in the one uncleared cell against a wall; the
+    operator once walked into its disc (the pocket was filled and counted as nothing, E6)."""
+    seed = 719
+    row = safety_task(mission_world(seed), "bodyguards", team_size(seed), seed)
+    assert row["safety_violations"] == 0 and row["status"] == "reached"
