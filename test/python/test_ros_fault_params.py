@@ -1,7 +1,7 @@
 """The graph nodes' fault parameters: sim_node's ``~fail``/``~pose_noise``/``~range_noise`` and
 comm_relay's ``~packet_loss``, as they combine with the mission's ``faults:``.
 
-Needs the ROS Python packages (sim_node imports rospy, actionlib and tf2_ros).
+Needs the ROS Python packages (the node parameters are read with rospy).
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from __future__ import annotations
 import pytest
 
 from bodyguards.ros import comm_relay, params
-from bodyguards.ros.sim_node import SimNodeParams
+from bodyguards.ros.sim_node_params import SimNodeParams
 from bodyguards.world.faults import FaultSpec, RobotFailure
 
 MISSION = FaultSpec(failures=(RobotFailure(0, 50.0),), packet_loss=0.1, pose_noise=0.2)

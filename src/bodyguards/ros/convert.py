@@ -16,7 +16,7 @@ from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 import rospy
-from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
+from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, TransformStamped
 from nav_msgs.msg import OccupancyGrid, Path
 
 from bodyguards import core
@@ -58,6 +58,17 @@ def pose2d_of_transform(transform) -> Pose2D:
     """A ``geometry_msgs/Transform`` as a planar :class:`Pose2D`."""
     t = transform.translation
     return Pose2D(float(t.x), float(t.y), quaternion_yaw(transform.rotation))
+
+
+def transform_msg(parent: str, child: str, pose: Tuple[float, float, float], stamp: rospy.Time) -> TransformStamped:
+    """A planar ``TransformStamped``: ``child`` at ``pose`` ``(x, y, yaw)`` [m, m, rad] in ``parent``."""
+    msg = TransformStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = parent
+    msg.child_frame_id = child
+    msg.transform.translation.x, msg.transform.translation.y = float(pose[0]), float(pose[1])
+    msg.transform.rotation = yaw_quaternion(float(pose[2]))
+    return msg
 
 
 def stamp_of(t: float) -> rospy.Time:

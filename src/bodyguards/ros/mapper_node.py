@@ -28,7 +28,7 @@ from sensor_msgs.msg import LaserScan
 from bodyguards.platform.log_odds_mapper import LogOddsMapper, MapperConfig
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
-from bodyguards.ros.platform_util import lookup_pose, transform_msg
+from bodyguards.ros.platform_util import lookup_pose
 
 LATTICE_TIMEOUT_S = 10.0  # [s wall] waiting for ~lattice_frame on tf
 
@@ -95,7 +95,8 @@ class MapperNode:
         self.mapper = LogOddsMapper(config)
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         if p.publish_map_to_odom:
-            self.tf_static.sendTransform(transform_msg(p.map_frame, p.odom_frame, (0.0, 0.0, 0.0), rospy.Time.now()))
+            identity = convert.transform_msg(p.map_frame, p.odom_frame, (0.0, 0.0, 0.0), rospy.Time.now())
+            self.tf_static.sendTransform(identity)
         self.stamp = rospy.Time(0)
         self.published_version = -1
         self.malformed = 0

@@ -8,12 +8,11 @@ from typing import Any, Optional
 
 import rospy
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
 
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits
-from bodyguards.ros.convert import pose2d_of_transform, yaw_quaternion
+from bodyguards.ros.convert import pose2d_of_transform, transform_msg
 from bodyguards.sim.strategy_api import MissionParams
 
 BRIEFING_NS = "/mission"
@@ -115,12 +114,7 @@ def publish_initial_pose(pose: list, world_frame: str, map_frame: str) -> Option
     """
     if not pose:
         return None
-    msg = TransformStamped()
-    msg.header.stamp = rospy.Time.now()
-    msg.header.frame_id = world_frame
-    msg.child_frame_id = map_frame
-    msg.transform.translation.x, msg.transform.translation.y = pose[0], pose[1]
-    msg.transform.rotation = yaw_quaternion(pose[2])
+    msg = transform_msg(world_frame, map_frame, (pose[0], pose[1], pose[2]), rospy.Time.now())
     broadcaster = tf2_ros.StaticTransformBroadcaster()
     broadcaster.sendTransform(msg)
     return broadcaster

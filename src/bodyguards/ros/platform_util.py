@@ -7,22 +7,10 @@ from typing import Optional, Tuple
 
 import rospy
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
 
 from bodyguards.ros import convert
 
 Pose = Tuple[float, float, float]
-
-
-def transform_msg(parent: str, child: str, pose: Pose, stamp: rospy.Time) -> TransformStamped:
-    """A planar ``TransformStamped``: ``child`` at ``pose`` ``(x, y, yaw)`` [m, m, rad] in ``parent``."""
-    msg = TransformStamped()
-    msg.header.stamp = stamp
-    msg.header.frame_id = parent
-    msg.child_frame_id = child
-    msg.transform.translation.x, msg.transform.translation.y = float(pose[0]), float(pose[1])
-    msg.transform.rotation = convert.yaw_quaternion(float(pose[2]))
-    return msg
 
 
 def lookup_pose(buffer: tf2_ros.Buffer, target: str, source: str, stamp: rospy.Time,

@@ -27,16 +27,12 @@ import json
 import math
 import threading
 import time
-from collections import deque
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, Optional
 
-import actionlib
 import rospy
 import tf2_ros
-from geometry_msgs.msg import PoseStamped, TransformStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
+from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 from nav_msgs.msg import Path as PathMsg
 from rosgraph_msgs.msg import Clock
@@ -46,90 +42,19 @@ from bodyguards import core
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.planning_times import add_report, check_report
-from bodyguards.graph.sim_world import Navigation, SimWorld
+from bodyguards.graph.sim_world import SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
+from bodyguards.ros.sim_move_base import MoveBaseServers
+from bodyguards.ros.sim_node_params import SimNodeParams, read_params
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
 from bodyguards.sim.command import METHODS, format_summary
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation
-from bodyguards.world.faults import FaultSpec, parse_failures, with_overrides
-
-PLATFORMS = ("kinematic", "stage")
-
-
-@dataclass(frozen=True)
-class SimNodeParams:
-    """The node's parameters (README: sim_node)."""
-
-    mission: str
-    worlds_dir: str
-    platform: str
-    robots: int
-    seed: int
-    method: str
-    rate: float
-    dt: float
-    time_limit: float
-    map_period: float
-    comm_range: float
-    out: str
-    exit_on_done: bool
-    world_frame: str
-    startup_timeout: float
-    fail: str
-    pose_noise: float
-    range_noise: float
-
-    def faults(self, mission_faults: FaultSpec) -> FaultSpec:
-        """The mission's faults with the parameters given in their place."""
-        try:
-            failures = parse_failures(self.fail) if self.fail.strip() else None
-        except ValueError as err:
-            raise params.ParamError(f"~fail: {err}") from None
-        try:
-            return with_overrides(mission_faults, failures, None, self.pose_noise if self.pose_noise >= 0 else None,
-                                  self.range_noise if self.range_noise >= 0 else None)
-        except ValueError as err:
-            raise params.ParamError(f"~{err}") from None
-
-
-def read_params() -> SimNodeParams:
-    """All of the node's parameters, checked."""
-    return SimNodeParams(
-        mission=params.get("mission", "tiny_rooms", str),
-        worlds_dir=params.get("worlds_dir", str(Path(__file__).resolve().parents[3] / "worlds"), str),
-        platform=params.get("platform", "kinematic", str, choices=PLATFORMS),
-        robots=params.get("robots", 0, int, minimum=0),
-        seed=params.get("seed", 0, int),
-        method=params.get("method", "bodyguards", str, choices=tuple(METHODS)),
-        rate=params.get("rate", 1.0, float, minimum=1e-3),
-        dt=params.get("dt", 0.5, float, minimum=1e-3),
-        time_limit=params.get("time_limit", 0.0, float, minimum=0.0),
-        map_period=params.get("map_period", 1.0, float, minimum=0.0),
-        comm_range=params.get("comm_range", 0.0, float),
-        out=params.get("out", "", str),
-        exit_on_done=params.get("exit_on_done", True, bool),
-        world_frame=params.get("world_frame", "world", str),
-        startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
-        fail=params.get("fail", "", str),
-        pose_noise=params.get("pose_noise", -1.0, float),
-        range_noise=params.get("range_noise", -1.0, float),
-    )
-
-
-def _transform(parent: str, child: str, pose: Pose2D, stamp: rospy.Time) -> TransformStamped:
-    msg = TransformStamped()
-    msg.header.stamp = stamp
-    msg.header.frame_id = parent
-    msg.child_frame_id = child
-    msg.transform.translation.x, msg.transform.translation.y = pose.x, pose.y
-    msg.transform.rotation = convert.yaw_quaternion(pose.yaw)
-    return msg
 
 
 class SimNode:
@@ -161,9 +86,6 @@ class SimNode:
             self.frames[f"{name}/map"] = self.world.frame(name)
             if not self.stage:
                 self.frames[f"{name}/odom"] = self.world.frame(name)
-        self.requests: deque = deque()
-        self.goal_seq = [0] * len(self.names)
-        self.nav_seq: Dict[int, int] = {}
         self.lock = threading.Lock()
         self._map_versions: Dict[str, int] = {}
         self._map_sent: Dict[str, float] = {}
@@ -184,7 +106,7 @@ class SimNode:
         if self.stage and faults.pose_noise > 0:
             rospy.loginfo("sim_node: on platform:=stage, stage_sim's ~pose_noise drifts the robots' odometry")
         self.pub_clock = self.pub_maps = self.pub_odom = None
-        self.servers: List[actionlib.SimpleActionServer] = []
+        self.move_base: Optional[MoveBaseServers] = None
         self.tracker: Optional[StageRobots] = None
         if self.stage:  # stage_sim owns the clock, mapper_node the maps, navigator_node move_base
             self.tracker = StageRobots(self.world, self.names, self.lock)
@@ -193,12 +115,7 @@ class SimNode:
             self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4)
             self.pub_maps = {n: rospy.Publisher(f"/{n}/map", OccupancyGrid, **latched) for n in self.names}
             self.pub_odom = {n: rospy.Publisher(f"/{n}/odom", Odometry, queue_size=2) for n in self.names}
-            for i, name in enumerate(self.names):
-                server = actionlib.SimpleActionServer(f"/{name}/move_base", MoveBaseAction, auto_start=False)
-                server.register_goal_callback(lambda i=i: self.on_goal(i))
-                server.register_preempt_callback(lambda i=i: self.on_preempt(i))
-                server.start()
-                self.servers.append(server)
+            self.move_base = MoveBaseServers(self.names, self.to_world)
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
@@ -232,9 +149,11 @@ class SimNode:
             name = agent.view.name
             if self.stage and name != "operator":
                 continue  # stage_sim places robot_i/map, the mapper robot_i/odom in it
-            out.append(_transform(self.p.world_frame, f"{name}/map", self.world.frame(name), stamp))
+            frame = self.world.frame(name)
+            out.append(convert.transform_msg(self.p.world_frame, f"{name}/map", (frame.x, frame.y, frame.yaw), stamp))
             if name != "operator":
-                out.append(_transform(f"{name}/map", f"{name}/odom", Pose2D(), stamp))  # perfect localisation
+                # perfect localisation
+                out.append(convert.transform_msg(f"{name}/map", f"{name}/odom", (0.0, 0.0, 0.0), stamp))
         self.tf_static.sendTransform(out)
 
     def to_world(self, frame: str, point: core.Point) -> Optional[core.Point]:
@@ -242,19 +161,7 @@ class SimNode:
         pose = self.frames.get(frame or self.p.world_frame)
         return None if pose is None else pose.apply(point)
 
-    # ---- callbacks (never take self.lock while actionlib holds its own) ----------------------
-    def on_goal(self, i: int) -> None:
-        """A new move_base goal for robot ``i``."""
-        goal = self.servers[i].accept_new_goal()
-        self.goal_seq[i] += 1
-        target = goal.target_pose
-        self.requests.append(("goal", i, self.goal_seq[i], target.header.frame_id, convert.xy(target.pose.position)))
-
-    def on_preempt(self, i: int) -> None:
-        """A cancel request for robot ``i``'s goal."""
-        self.requests.append(("cancel", i, self.goal_seq[i], "", (0.0, 0.0)))
-        self.servers[i].set_preempted()
-
+    # ---- callbacks ----------------------------------------------------------------------------
     def on_operator_path(self, msg: PathMsg) -> None:
         """The operator node's safe path: the simulated operator walks it."""
         frame = msg.header.frame_id or "operator/map"
@@ -303,50 +210,25 @@ class SimNode:
             add_report(self.world.sim.timings, msg.kinds, msg.ms)
 
     # ---- the loop -----------------------------------------------------------------------
-    def _apply_requests(self) -> None:
-        while self.requests:
-            kind, i, seq, frame, point = self.requests.popleft()
-            if kind == "cancel":
-                if self.nav_seq.get(i) == seq:
-                    self.world.cancel(i)
-                    self.nav_seq.pop(i, None)
-                continue
-            goal = self.to_world(frame or f"{self.names[i]}/map", point)
-            if goal is None:
-                nav = Navigation(point, status="aborted", reason=f"unknown frame {frame!r}")
-                self._finish(i, seq, nav)
-                continue
-            self.world.set_goal(i, goal)
-            self.nav_seq[i] = seq
-
-    def _finish(self, i: int, seq: int, nav: Navigation) -> None:
-        server = self.servers[i]
-        with server.lock:  # the goal may have been replaced meanwhile: answer only the one that ended
-            if seq != self.goal_seq[i] or not server.is_active():
-                return
-            if nav.status == "succeeded":
-                server.set_succeeded(MoveBaseResult())
-            else:
-                server.set_aborted(MoveBaseResult(), nav.reason)
-
     def step(self, dt: Optional[float] = None) -> None:
         """One simulation step (``dt`` [s], default ``~dt``) and everything it publishes."""
         with self.lock:
-            self._apply_requests()
+            finished = self.move_base.apply_requests(self.world) if self.move_base else []
             report = self.world.sim.safety.report
             before = (report.risk_entries, report.unknown_entries)
             failed_before = self.world.failed()
             ended = self.world.step(dt)
             failed = self.world.failed()
-            finished = [(i, self.nav_seq.pop(i, -1), nav) for i, nav in ended]
+            if self.move_base:
+                finished += self.move_base.ended(ended)
             after = (report.risk_entries, report.unknown_entries)
             where = self.world.sim.operator.view.position
         if after != before:
             kind = "a true risk region" if after[0] != before[0] else "space its own map does not know as free"
             rospy.logwarn("sim_node: safety violation at %.1f s: the operator entered %s at (%.2f, %.2f)",
                           self.world.sim.t, kind, *where)
-        for i, seq, nav in finished:
-            self._finish(i, seq, nav)
+        if self.move_base:
+            self.move_base.answer(finished)
         if failed.keys() != failed_before.keys():
             for name in sorted(failed.keys() - failed_before.keys()):
                 rospy.logwarn("sim_node: %s has failed at %.1f s: it stops and falls silent", name, failed[name])
@@ -372,23 +254,19 @@ class SimNode:
             name = robot.view.name
             local = self.world.frame(name).inverse()
             x, y = local.apply(robot.view.position)
-            pose = Pose2D(x, y, robot.heading)
-            transforms.append(_transform(f"{name}/odom", f"{name}/base_link", pose, stamp))
+            base = (x, y, robot.heading)
+            transforms.append(convert.transform_msg(f"{name}/odom", f"{name}/base_link", base, stamp))
             odom = Odometry()
             odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, f"{name}/odom", f"{name}/base_link"
             odom.pose.pose.position = convert.point_msg((x, y))
             odom.pose.pose.orientation = convert.yaw_quaternion(robot.heading)
             self.pub_odom[name].publish(odom)
-            if self.servers[i].is_active():
-                feedback = MoveBaseFeedback()
-                feedback.base_position.header = odom.header
-                feedback.base_position.pose = odom.pose.pose
-                self.servers[i].publish_feedback(feedback)
+            self.move_base.feedback(i, odom)
             self._publish_map(name, robot)
         operator = sim.operator
         local = self.world.frame("operator").inverse()
         x, y = local.apply(operator.view.position)
-        transforms.append(_transform("operator/map", "operator/base_link", Pose2D(x, y, 0.0), stamp))
+        transforms.append(convert.transform_msg("operator/map", "operator/base_link", (x, y, 0.0), stamp))
         self.tf.sendTransform(transforms)
         pose = PoseStamped()
         pose.header.stamp, pose.header.frame_id = stamp, "operator/map"

@@ -41,7 +41,6 @@ from bodyguards.platform.stage_setup import RobotSpec, StageSetup, load_setup
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
-from bodyguards.ros.platform_util import transform_msg
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
 
@@ -217,9 +216,9 @@ class StagePlatform:
         out = []
         for robot in self.robots:
             laser = (0.0, 0.0, 0.0)  # the rangers sit on the base's origin (the worlds' pose [0 0 0 0])
-            out.append(transform_msg(f"{robot.name}/base_link", f"{robot.name}/base_laser_link", laser, stamp))
+            out.append(convert.transform_msg(f"{robot.name}/base_link", f"{robot.name}/base_laser_link", laser, stamp))
             if self.p.publish_map_frames:
-                out.append(transform_msg(self.p.world_frame, f"{robot.name}/map", robot.spec.start, stamp))
+                out.append(convert.transform_msg(self.p.world_frame, f"{robot.name}/map", robot.spec.start, stamp))
         self.tf_static.sendTransform(out)
 
     def on_cmd_vel(self, msg: Twist, i: int) -> None:
@@ -263,7 +262,7 @@ class StagePlatform:
         for robot in self.robots:
             name, state = robot.name, robot.base.state
             odom = robot.odom_pose()
-            transforms.append(transform_msg(f"{name}/odom", f"{name}/base_link", odom, stamp))
+            transforms.append(convert.transform_msg(f"{name}/odom", f"{name}/base_link", odom, stamp))
             robot.pub_odom.publish(_odometry(f"{name}/odom", f"{name}/base_link", odom, state, stamp))
             robot.pub_truth.publish(_odometry(self.p.world_frame, f"{name}/base_link", state.pose, state, stamp))
         self.tf.sendTransform(transforms)
