@@ -49,7 +49,7 @@ target_link_libraries(bodyguards_core PRIVATE ${OMPL_LIBRARIES})
 target_compile_options(bodyguards_core PRIVATE -Wall -Wextra -Wpedantic)
 
 # ---- Python binding: bodyguards._core ----------------------------------------
-pybind11_add_module(_core src/bindings/core_module.cpp)
+pybind11_add_module(_core src/bindings/core_module.cpp src/bindings/py_arrays.cpp src/bindings/risk_bindings.cpp)
 target_link_libraries(_core PRIVATE bodyguards_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 # Next to catkin's devel-space package shim, so `import bodyguards._core` works from

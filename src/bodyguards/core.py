@@ -1,228 +1,33 @@
 """Typed wrapper over the C++ grid core, speaking world coordinates [m].
 
-A :class:`GridMap` is a ``nav_msgs/OccupancyGrid``-like int8 array (row 0 at the map
-origin, ``-1`` unknown, ``0..100`` occupancy) plus its resolution and origin. Every
-function borrows the array without copying it; masks come back as ``bool`` arrays of the
-grid's shape. Bad arguments raise :class:`ValueError` naming the argument.
+The grid types (:class:`GridMap`, :class:`Frontier`, :class:`Path`, ...) live in
+:mod:`bodyguards.grid_map` and are re-exported here. Every function borrows the grid's array
+without copying it; masks come back as ``bool`` arrays of the grid's shape. Bad arguments
+raise :class:`ValueError` naming the argument.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
-from enum import Enum
-from typing import Tuple
 
 import numpy as np
 
 from bodyguards import _core
-
-UNKNOWN = -1
-FREE = 0
-OCCUPIED = 100
-
-Point = Tuple[float, float]
-
-
-class Traversal(Enum):
-    """Which cells a path may use (the ``d`` and ``g`` of ``def:via-distance``)."""
-
-    KNOWN_FREE = _core.Traversal.KNOWN_FREE
-    UNKNOWN_FREE = _core.Traversal.UNKNOWN_FREE
-
-
-@dataclass(frozen=True)
-class GridMap:
-    """An occupancy grid with its geometry.
-
-    Attributes:
-        data: ``(height, width)`` C-contiguous int8 array, row 0 at the origin.
-        resolution: cell edge [m/cell], > 0.
-        origin: world position of the lower-left corner of cell (0, 0) [m].
-        occupied_threshold: known values at or above it are occupied [0..100].
-    """
-
-    data: np.ndarray
-    resolution: float
-    origin: Point = (0.0, 0.0)
-    occupied_threshold: int = 50
-    _grid: _core.Grid = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.data, np.ndarray):
-            raise ValueError(f"data: expected a numpy array, got {type(self.data).__name__}")
-        try:
-            res = float(self.resolution)
-            ox, oy = (float(v) for v in self.origin)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f"resolution/origin: not numbers ({err})") from None
-        if not (res > 0.0 and math.isfinite(res)):
-            raise ValueError(f"resolution: must be a positive number [m/cell], got {self.resolution}")
-        grid = _core.Grid(self.data, res, ox, oy, int(self.occupied_threshold))
-        object.__setattr__(self, "resolution", res)
-        object.__setattr__(self, "origin", (ox, oy))
-        object.__setattr__(self, "_grid", grid)
-
-    @property
-    def width(self) -> int:
-        """Columns [cells]."""
-        return int(self.data.shape[1])
-
-    @property
-    def height(self) -> int:
-        """Rows [cells]."""
-        return int(self.data.shape[0])
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        """``(height, width)`` [cells]."""
-        return (self.height, self.width)
-
-    def with_data(self, data: np.ndarray) -> GridMap:
-        """A grid with the same geometry over other cells."""
-        return GridMap(data, self.resolution, self.origin, self.occupied_threshold)
-
-    def contains(self, point: Point) -> bool:
-        """True when world point ``point`` [m] lies on the map."""
-        x, y = self._raw_cell(point)
-        return 0 <= x < self.width and 0 <= y < self.height
-
-    def cell_of(self, point: Point, name: str = "point") -> tuple[int, int]:
-        """The ``(x, y)`` cell containing world point ``point`` [m].
-
-        Raises:
-            ValueError: naming ``name`` when the point is not finite or off the map.
-        """
-        x, y = self._raw_cell(point, name)
-        if not (0 <= x < self.width and 0 <= y < self.height):
-            raise ValueError(
-                f"{name}: point ({point[0]:.3f}, {point[1]:.3f}) m is outside the map "
-                f"[{self.origin[0]:.3f}, {self.origin[0] + self.width * self.resolution:.3f}] x "
-                f"[{self.origin[1]:.3f}, {self.origin[1] + self.height * self.resolution:.3f}] m"
-            )
-        return x, y
-
-    def center_of(self, cell: tuple[int, int]) -> Point:
-        """World coordinates [m] of the centre of cell ``(x, y)``."""
-        return (
-            self.origin[0] + (cell[0] + 0.5) * self.resolution,
-            self.origin[1] + (cell[1] + 0.5) * self.resolution,
-        )
-
-    def centers_of(self, cells: np.ndarray) -> np.ndarray:
-        """World coordinates [m] of an ``(N, 2)`` array of ``[x, y]`` cells."""
-        cells = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
-        return (cells + 0.5) * self.resolution + np.asarray(self.origin)
-
-    def known_free(self) -> np.ndarray:
-        """Mask of known free cells."""
-        return (self.data >= 0) & (self.data < self.occupied_threshold)
-
-    def unknown(self) -> np.ndarray:
-        """Mask of unknown cells."""
-        return self.data < 0
-
-    def occupied(self) -> np.ndarray:
-        """Mask of occupied cells."""
-        return self.data >= self.occupied_threshold
-
-    def _raw_cell(self, point: Point, name: str = "point") -> tuple[int, int]:
-        try:
-            px, py = (float(v) for v in point)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name}: expected an (x, y) pair in metres, got {point!r}") from None
-        if not (math.isfinite(px) and math.isfinite(py)):
-            raise ValueError(f"{name}: point ({px}, {py}) is not finite")
-        fx = (px - self.origin[0]) / self.resolution
-        fy = (py - self.origin[1]) / self.resolution
-        if not (abs(fx) < 2**31 and abs(fy) < 2**31):
-            raise ValueError(f"{name}: point ({px}, {py}) is far outside the map")
-        return math.floor(fx), math.floor(fy)
-
-
-def as_points(points: np.ndarray) -> Tuple[Point, ...]:
-    """An ``(N, 2)`` array of world positions as a tuple of ``(x, y)`` float pairs [m]."""
-    return tuple((float(x), float(y)) for x, y in points)
-
-
-@dataclass(frozen=True)
-class Frontier:
-    """One 8-connected cluster of frontier cells.
-
-    Attributes:
-        cells: ``(N, 2)`` int array of ``[x, y]`` cells.
-        centroid: mean position of the cells [m].
-        representative: centre of the cluster's cell nearest the centroid [m].
-        representative_cell: that cell, ``(x, y)``.
-    """
-
-    cells: np.ndarray
-    centroid: Point
-    representative: Point
-    representative_cell: tuple[int, int]
-
-    @property
-    def size(self) -> int:
-        """Number of cells."""
-        return int(self.cells.shape[0])
-
-
-@dataclass(frozen=True)
-class Path:
-    """A grid path: cells, their world centres and the length.
-
-    Attributes:
-        cells: ``(N, 2)`` int array of ``[x, y]`` cells, start to goal; empty when none.
-        points: ``(N, 2)`` world positions [m].
-        length: [m], ``inf`` when the goal is unreachable.
-    """
-
-    cells: np.ndarray
-    points: np.ndarray
-    length: float
-
-    @property
-    def found(self) -> bool:
-        """True when a path exists."""
-        return self.cells.shape[0] > 0
-
-    @property
-    def waypoints(self) -> Tuple[Point, ...]:
-        """The path as waypoints [m], from the start cell's centre.
-
-        Starting at the centre rather than after it matters: the leg from an agent's exact
-        position to the next cell centre was never checked and may clip a corner, while the
-        centre of its own cell is on the way.
-        """
-        return as_points(self.points)
-
-
-@dataclass(frozen=True)
-class SafeMap:
-    """What ``eq:map-update`` produces: ``Z_h``, ``D_h`` and the safe map."""
-
-    zones: np.ndarray
-    risk: np.ndarray
-    grid: GridMap
-
-
-@dataclass(frozen=True)
-class Adversary:
-    """A known adversary: position [m] and risk range [m]."""
-
-    position: Point
-    risk_range: float
-
-
-def _mask(grid: GridMap, mask: np.ndarray | None, name: str) -> np.ndarray | None:
-    if mask is None:
-        return None
-    if not isinstance(mask, np.ndarray):
-        raise ValueError(f"{name}: expected a numpy bool/uint8 array, got {type(mask).__name__}")
-    if mask.shape != grid.shape:
-        raise ValueError(f"{name}: shape {mask.shape} differs from the grid's {grid.shape}")
-    return mask
+from bodyguards.grid_map import (  # noqa: F401  (re-exported: core.GridMap, core.FREE, ...)
+    FREE,
+    OCCUPIED,
+    UNKNOWN,
+    Adversary,
+    Frontier,
+    GridMap,
+    Path,
+    Point,
+    SafeMap,
+    Traversal,
+    as_points,
+    checked_mask,
+)
 
 
 def frontier_mask(grid: GridMap, ignore_border: bool = False) -> np.ndarray:
@@ -261,7 +66,7 @@ def distance_field(
     """Geodesic distance [m] from world point ``source`` to every cell (inf if unreachable)."""
     sx, sy = grid.cell_of(source, "source")
     return _core.distance_field(
-        grid._grid, sx, sy, traversal.value, float(max_distance), _mask(grid, blocked, "blocked")
+        grid._grid, sx, sy, traversal.value, float(max_distance), checked_mask(grid, blocked, "blocked")
     )
 
 
@@ -275,7 +80,7 @@ def astar(
     """A* between world points; its length equals :func:`distance_field` at the goal."""
     sx, sy = grid.cell_of(start, "start")
     gx, gy = grid.cell_of(goal, "goal")
-    cells, length = _core.astar(grid._grid, sx, sy, gx, gy, traversal.value, _mask(grid, blocked, "blocked"))
+    cells, length = _core.astar(grid._grid, sx, sy, gx, gy, traversal.value, checked_mask(grid, blocked, "blocked"))
     return Path(cells, grid.centers_of(cells), float(length))
 
 
@@ -331,7 +136,7 @@ def update_safe(
 ) -> GridMap:
     """``UpdateSafe`` (``eq:map-update``): zones become unknown, risk regions unsafe."""
     out = _core.update_safe(
-        grid._grid, _mask(grid, zones, "zones"), _mask(grid, risk, "risk"), int(unsafe_value)
+        grid._grid, checked_mask(grid, zones, "zones"), checked_mask(grid, risk, "risk"), int(unsafe_value)
     )
     return grid.with_data(out)
 
@@ -374,7 +179,7 @@ def simplify_path(
     """
     cells = np.asarray(cells)
     return _core.simplify_path(
-        grid._grid, cells, traversal.value, int(shortcut_attempts), int(seed), _mask(grid, blocked, "blocked")
+        grid._grid, cells, traversal.value, int(shortcut_attempts), int(seed), checked_mask(grid, blocked, "blocked")
     )
 
 
@@ -388,7 +193,7 @@ def segment_passable(
     """True when segment ``a``-``b`` [m] touches only passable cells."""
     return _core.segment_passable(
         grid._grid, float(a[0]), float(a[1]), float(b[0]), float(b[1]), traversal.value,
-        _mask(grid, blocked, "blocked"),
+        checked_mask(grid, blocked, "blocked"),
     )
 
 
