@@ -7,6 +7,7 @@ setup(
     **generate_distutils_setup(
         packages=[
             "bodyguards",
+            "bodyguards.agent",
             "bodyguards.bench",
             "bodyguards.graph",
             "bodyguards.platform",

@@ -104,7 +104,7 @@ def _add_experiments(suites) -> None:
 
 
 def _methods():
-    from bodyguards.sim.command import METHODS
+    from bodyguards.strategy.registry import METHODS
 
     return METHODS
 
@@ -116,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
         import importlib
 
         return importlib.import_module(f"bodyguards.bench.{BENCH_MODULES[args.suite]}").main(args)
-    from bodyguards.sim import command
+    from bodyguards import mission_cli as command
 
     if args.command == "run":
         return command.run_main(args)

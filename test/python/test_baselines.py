@@ -11,15 +11,16 @@ import numpy as np
 import pytest
 
 from bodyguards import cli, core
-from bodyguards.sim.command import METHODS, format_summary
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+from bodyguards.sim.metrics import format_summary
 from bodyguards.strategy.baselines.exploration import Candidate
 from bodyguards.strategy.baselines.fsmp import FsmpParams, FsmpRobot, best_per_cost, sample_viewpoints
 from bodyguards.strategy.baselines.poi import PoiRobot, progress_scores
 from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot, TimeTriggeredRobot
 from bodyguards.strategy.baselines.tare import TareParams, TareRobot, exploration_tour
 from bodyguards.strategy.operator import OperatorParams, plan_operator, safe_operator_map
+from bodyguards.strategy.registry import METHODS
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import BodyGuardsRobot
 from conftest import ascii_grid

@@ -71,7 +71,7 @@ def test_the_statistics_table_pairs_seeds_and_counts_stalls_and_rules():
 def test_table1_runs_every_method_of_the_table_by_default():
     from bodyguards import cli
     from bodyguards.bench.table1 import DISPLAY_NAMES
-    from bodyguards.sim.command import METHODS
+    from bodyguards.strategy.registry import METHODS
 
     args = cli.build_parser().parse_args(["bench", "table1"])
     assert "etc-literal" in args.methods and args.methods[0] == "bodyguards"

@@ -9,8 +9,8 @@ import pytest
 
 from bodyguards import cli
 from bodyguards.bench.safety_bench import mission_world, replay_command, safety_specs, safety_task, tally
-from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
+from bodyguards.strategy.reference import ReferenceStrategy
 from bodyguards.world.generate_mission import ADVERSARIES, generated_mission, team_size
 
 # Measured fields that must replay exactly (wall time and planner timings do not).
@@ -106,8 +106,8 @@ def test_bad_generated_mission_and_unknown_method_are_one_line_errors(tmp_path, 
 
 def test_bench_ends_a_mission_at_its_first_violation_the_same_as_the_full_run():
     """nprz walks generated mission 116 into a risk region; without the bench's rule it runs on."""
-    from bodyguards.sim.command import METHODS
     from bodyguards.sim.engine import SimConfig
+    from bodyguards.strategy.registry import METHODS
 
     seed = 116
     full = build_simulation(generated_mission(seed), METHODS["nprz"](), seed=seed, config=SimConfig(time_limit=400))

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from bodyguards import cli
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
 from bodyguards.strategy.robot import estimate_operator
 from conftest import ascii_grid
 

@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from bodyguards import cli
+from bodyguards.agent.strategy_api import Plan
 from bodyguards.sim.engine import SimConfig, Simulation
 from bodyguards.sim.faults import FaultModel, shifted
 from bodyguards.sim.metrics import summary
-from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
-from bodyguards.sim.strategy_api import Plan
+from bodyguards.strategy.reference import ReferenceStrategy
 from bodyguards.world import WorldError, load_mission, mission_summary
 from bodyguards.world.faults import FaultSpec, RobotFailure, parse_failure
 from conftest import long_tiny_rooms
@@ -256,7 +256,7 @@ def test_fail_flag_parses_robot_at_time():
 
 
 def test_flags_replace_the_missions_faults(folder):
-    from bodyguards.sim.command import mission_faults
+    from bodyguards.mission_cli import mission_faults
 
     path = folder / "m.yaml"
     path.write_text(MISSION + "faults: {fail: [{robot: 1, time: 100}], packet_loss: 0.2}\n")
@@ -268,7 +268,7 @@ def test_flags_replace_the_missions_faults(folder):
 
 
 def test_ring_neighbours_give_up_on_a_failed_robot_and_the_ring_carries_on():
-    from bodyguards.sim.command import METHODS
+    from bodyguards.strategy.registry import METHODS
     from bodyguards.strategy.robot import RobotParams
 
     timeout = RobotParams().meeting_timeout

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
 from bodyguards.strategy.operator_search import SEARCH, search_places, search_plan
 from conftest import ascii_grid
 

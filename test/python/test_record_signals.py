@@ -24,7 +24,7 @@ OFFSET_NS = 1_000_000_000  # mission time 0 is stamped 1 s
 KILL_SELF = """
 import json, os, signal, sys
 from bodyguards.record.bag import MissionBag
-from bodyguards.sim.reference import ReferenceStrategy
+from bodyguards.strategy.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
 from bodyguards.world import load_mission
 
@@ -116,7 +116,7 @@ def test_cli_closes_the_bag_and_writes_the_summary_on_sigterm_and_ctrl_c(tmp_pat
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_a_stop_signal_is_noted_even_where_an_exception_would_be_lost(signum):
-    from bodyguards.sim.command import StopOnSignal
+    from bodyguards.mission_cli import StopOnSignal
 
     before = signal.getsignal(signum)
 

@@ -87,8 +87,8 @@ def test_unreachable_frontier_gives_no_plan_and_speed_is_checked():
 
 
 def _view(position, appointments, index=0, robots=2):
-    from bodyguards.sim.knowledge import Knowledge
-    from bodyguards.sim.strategy_api import AgentView, MissionParams
+    from bodyguards.agent.knowledge import Knowledge
+    from bodyguards.agent.strategy_api import AgentView, MissionParams
 
     params = MissionParams(goal=(20.5, 1.5), robot_speed=1.0, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
                            detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=robots)
@@ -116,7 +116,7 @@ def test_appointments_are_kept_in_time_and_given_up_after_the_timeout():
 
 
 def _peer_news(t, appointments, position=(12.5, 1.5)):
-    from bodyguards.sim.strategy_api import PeerNews, Plan
+    from bodyguards.agent.strategy_api import PeerNews, Plan
 
     return PeerNews(t, position, Plan(), dict(appointments))
 
@@ -242,8 +242,8 @@ def test_an_appointment_a_peer_in_contact_holds_is_taken_on():
 
 
 def test_a_four_robot_ring_closes_around_a_robot_that_fails():
-    from bodyguards.sim.command import METHODS
     from bodyguards.sim.runner import build_simulation
+    from bodyguards.strategy.registry import METHODS
     from bodyguards.strategy.robot import RobotParams
     from bodyguards.world.faults import FaultSpec, RobotFailure
 

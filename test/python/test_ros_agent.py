@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from bodyguards import core
+from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
 from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
 from bodyguards.graph.following import next_goal
@@ -23,7 +24,6 @@ from bodyguards.graph.packets import AdversaryIds, Packet, PacketError, packet_o
 from bodyguards.graph.sim_world import SimWorld
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.runner import build_simulation
-from bodyguards.sim.strategy_api import MissionParams
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.world.mission import load_mission
 from conftest import ascii_grid

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
-from bodyguards.sim.strategy_api import MissionParams
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 PARAMS = MissionParams(goal=(14.5, 10.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,

@@ -14,9 +14,9 @@ import pytest
 from bodyguards.msg import InfoPacket
 
 from bodyguards import core
+from bodyguards.agent.strategy_api import OperatorNews, Plan
 from bodyguards.graph.packets import Packet, PacketError
 from bodyguards.ros import convert
-from bodyguards.sim.strategy_api import OperatorNews, Plan
 
 
 def wire(msg):

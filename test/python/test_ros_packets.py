@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from bodyguards import core
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
 from bodyguards.graph.frames import GridGeometry, Pose2D
 from bodyguards.graph.packets import (
     AdversaryIds,
@@ -17,8 +19,6 @@ from bodyguards.graph.packets import (
     packet_of,
     transform_packet,
 )
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan
 from conftest import ascii_grid
 
 PARAMS = MissionParams(goal=(5.5, 1.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from bodyguards import core
-from bodyguards.sim import comm
+from bodyguards.agent import comm
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import MissionParams, Plan
 from bodyguards.sim.engine import SimConfig, Simulation
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.safety import SafetyMonitor
-from bodyguards.sim.strategy_api import MissionParams, Plan
+from bodyguards.strategy.reference import ReferenceStrategy
 from conftest import ascii_grid
 
 ROOMS = ascii_grid([

@@ -88,7 +88,7 @@ def add_sweep_arguments(parser: argparse.ArgumentParser, seeds: int, out: str) -
 
 def check_methods(names: Sequence[str]) -> Optional[List[str]]:
     """``names`` if all are in METHODS; else prints one line naming the unknown ones and returns None."""
-    from bodyguards.sim.command import METHODS
+    from bodyguards.strategy.registry import METHODS
 
     unknown = [name for name in names if name not in METHODS]
     if unknown:

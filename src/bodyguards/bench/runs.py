@@ -75,7 +75,7 @@ def _mission(path: str):
 
 
 def _strategy(method: str):
-    from bodyguards.sim.command import METHODS
+    from bodyguards.strategy.registry import METHODS
 
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r} (known: {', '.join(sorted(METHODS))})")
@@ -88,7 +88,7 @@ def run_task(world: str, method: str, robots: int, seed: int,
 
     Args:
         world: a mission YAML path, or the name of one in ``worlds/`` (``office``, ``cave``, ...).
-        method: a name in :data:`bodyguards.sim.command.METHODS`.
+        method: a name in :data:`bodyguards.strategy.registry.METHODS`.
         robots: team size.
         seed: jitter seed of adversaries and robot starts.
         overrides: mission fields to replace (``robot_speed``, ``operator_speed``, ``comm_range``, ...),

@@ -54,7 +54,7 @@ def safety_task(world: str, method: str, robots: int, seed: int,
 
     Args:
         world: ``generated:<seed>``, naming the same seed as ``seed``.
-        method: a name in :data:`bodyguards.sim.command.METHODS`.
+        method: a name in :data:`bodyguards.strategy.registry.METHODS`.
         robots: team size.
         seed: mission and jitter seed.
         overrides: at most ``{"time_limit": seconds}``, a shorter simulated time limit.
@@ -66,10 +66,10 @@ def safety_task(world: str, method: str, robots: int, seed: int,
         ValueError: ``world`` does not match ``seed``, an override other than ``time_limit``, or an
             unknown method.
     """
-    from bodyguards.sim.command import METHODS
     from bodyguards.sim.engine import SimConfig
     from bodyguards.sim.metrics import summary
     from bodyguards.sim.runner import build_simulation
+    from bodyguards.strategy.registry import METHODS
     from bodyguards.world.generate_mission import describe
 
     if world != mission_world(seed):

@@ -7,8 +7,8 @@ import time
 from pathlib import Path
 
 from bodyguards.sim.engine import SimConfig
-from bodyguards.sim.reference import ReferenceStrategy
 from bodyguards.sim.runner import build_simulation
+from bodyguards.strategy.reference import ReferenceStrategy
 
 DEFAULT_MISSION = Path(__file__).resolve().parents[3] / "worlds" / "office.yaml"
 

@@ -16,6 +16,9 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.comm import EVENT_GAP_S
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
 from bodyguards.graph.following import remaining
 from bodyguards.graph.frames import GridGeometry, Pose2D, union_geometry, warp
 from bodyguards.graph.packets import (
@@ -29,9 +32,6 @@ from bodyguards.graph.packets import (
     reframe_knowledge,
     robot_index,
 )
-from bodyguards.sim.comm import EVENT_GAP_S
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
 
 MAX_UNACKED = 16  # a robot's packets kept for the operator's ack (at 2 s apart: the last 32 s)
 

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any, Dict, Mapping
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import MissionParams
+from bodyguards.agent.strategy_api import MissionParams
 
 _POSITIVE = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "detection_range", "comm_range",
              "replan_period")

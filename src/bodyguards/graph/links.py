@@ -1,7 +1,7 @@
 """The comm relay's decisions, without ROS: whether ``eq:com`` holds between two agents now.
 
 In simulation the condition is the embedded simulator's (range and line of sight on the
-ground-truth map, :func:`bodyguards.sim.comm.in_contact`); on hardware it is a measured link
+ground-truth map, :func:`bodyguards.agent.comm.in_contact`); on hardware it is a measured link
 quality against the threshold ``c`` of ``eq:com``. Contacts after a gap are communication
 events, as in the simulator. :class:`RelayFaults` are the faults the relay injects, the
 embedded simulator's: a failed robot's radio is dead, and each delivery attempt is lost with
@@ -16,9 +16,9 @@ from dataclasses import dataclass
 from typing import Dict, Generic, List, Mapping, Optional, Tuple, TypeVar
 
 from bodyguards import core
+from bodyguards.agent import comm
+from bodyguards.agent.comm import EVENT_GAP_S
 from bodyguards.graph.packets import OPERATOR
-from bodyguards.sim import comm
-from bodyguards.sim.comm import EVENT_GAP_S
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
 

@@ -16,9 +16,9 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, OperatorNews, PeerNews, Plan
 from bodyguards.graph.frames import GridGeometry, Pose2D, bounding_geometry, transform_points, warp
-from bodyguards.sim.knowledge import Knowledge
-from bodyguards.sim.strategy_api import AgentView, OperatorNews, PeerNews, Plan
 
 OPERATOR = "operator"
 _AGENT = re.compile(r"^(operator|robot_[0-9]+)$")

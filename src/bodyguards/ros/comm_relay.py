@@ -32,6 +32,7 @@ import tf2_ros
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
+from bodyguards.agent.comm import EVENT_GAP_S
 from bodyguards.graph.briefing import resolve_mission
 from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
@@ -42,7 +43,6 @@ from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
 from bodyguards.ros.mending import Mender
-from bodyguards.sim.comm import EVENT_GAP_S
 
 
 @dataclass(frozen=True)

@@ -31,8 +31,8 @@ from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.ros.mending import Mender
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
-from bodyguards.sim.command import METHODS
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
+from bodyguards.strategy.registry import METHODS
 
 
 @dataclass(frozen=True)

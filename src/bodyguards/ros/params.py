@@ -9,11 +9,11 @@ from typing import Any, Optional
 import rospy
 import tf2_ros
 
+from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits
 from bodyguards.ros.convert import pose2d_of_transform, transform_msg
-from bodyguards.sim.strategy_api import MissionParams
 
 BRIEFING_NS = "/mission"
 PLANNING_TIMES_TOPIC = "/mission/planning_times"  # agent nodes -> sim_node: summary.json's planning_ms

@@ -37,7 +37,7 @@ from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.ros.mending import Mender
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
-from bodyguards.sim.command import METHODS
+from bodyguards.strategy.registry import METHODS
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from bodyguards.ros import params
-from bodyguards.sim.command import METHODS
+from bodyguards.strategy.registry import METHODS
 from bodyguards.world.faults import FaultSpec, parse_failures, with_overrides
 
 PLATFORMS = ("kinematic", "stage")

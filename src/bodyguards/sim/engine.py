@@ -10,11 +10,11 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from bodyguards import core
-from bodyguards.sim import comm
+from bodyguards.agent import comm
+from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
 from bodyguards.sim.faults import FaultModel, cell_shift, registered_scan
-from bodyguards.sim.knowledge import Knowledge
 from bodyguards.sim.safety import SafetyMonitor
-from bodyguards.sim.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
 
 GOAL_TOLERANCE = 0.5  # [m] the operator has reached p_G within this distance
 

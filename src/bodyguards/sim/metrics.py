@@ -63,3 +63,31 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
         "sim_time_s": sim.t,
         "wall_time_s": wall_time_s,
     }
+
+
+def format_summary(result: dict) -> str:
+    """A two-column table of the headline figures."""
+    def fmt(v) -> str:
+        if v is None:
+            return "--"
+        return f"{v:.1f}" if isinstance(v, float) else str(v)
+
+    rows = [
+        ("status", result["status"]),
+        ("success (reached safely)", "yes" if result["success"] else "no"),
+        ("method", result["method"]),
+        ("robots", result["robots"]),
+        ("find time [s]", result["find_time_s"]),
+        ("reach time [s]", result["reach_time_s"]),
+        ("operator distance [m]", result["operator_distance_m"]),
+        ("return / meeting events", f"{result['return_events']} / {result['meeting_events']}"),
+        ("explored area [m2]", result["explored_area_m2"]),
+        ("explored fraction", f"{result['explored_fraction']:.2f}"),
+        ("operator received [m2]", result["operator_received_area_m2"]),
+        ("min adversary clearance [m]", result["min_adversary_clearance_m"]),
+        ("safety violations", result["safety_violations"]),
+        ("failed robots", ", ".join(f"{f['robot']} at {f['time_s']:g} s" for f in result["failed_robots"]) or None),
+        ("lost exchanges", result["lost_exchanges"]),
+        ("sim / wall time [s]", f"{result['sim_time_s']:.0f} / {result['wall_time_s']:.2f}"),
+    ]
+    return "\n".join(f"{k:<28} {fmt(v)}" for k, v in rows)

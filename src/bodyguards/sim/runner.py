@@ -8,9 +8,9 @@ from typing import List, Optional
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.strategy_api import MissionParams, Strategy
 from bodyguards.sim.engine import SimConfig, Simulation
 from bodyguards.sim.faults import FaultModel
-from bodyguards.sim.strategy_api import MissionParams, Strategy
 from bodyguards.world.faults import FaultSpec
 
 JITTER_M = 1.0  # [m] adversaries and robot starts move by up to this much with the seed

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Optional
 
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.operator import OperatorParams, operator_step
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams

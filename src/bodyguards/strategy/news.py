@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from bodyguards.sim.strategy_api import AgentView
+from bodyguards.agent.strategy_api import AgentView
 from bodyguards.strategy.operator import OperatorParams, plan_operator
 from bodyguards.strategy.via_estimate import merge_maps
 

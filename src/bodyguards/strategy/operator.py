@@ -138,13 +138,13 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
 
 
 def operator_step(operator, params: OperatorParams = OperatorParams()):
-    """The operator's plan for the simulator's agent view (``bodyguards.sim.strategy_api``).
+    """The operator's plan for the simulator's agent view (``bodyguards.agent.strategy_api``).
 
     Replans when its knowledge changed (``Knowledge.version``) or its plan ran out; otherwise
     keeps the rest of the plan, since the same knowledge gives the same plan. Risk is judged
     on the cleared view: mapped but uncleared space may hide adversaries.
     """
-    from bodyguards.sim.strategy_api import Plan
+    from bodyguards.agent.strategy_api import Plan
 
     version = operator.knowledge.version
     if operator.memory.get("version") == version and operator.plan.waypoints:

@@ -10,7 +10,7 @@ import math
 from typing import List, Optional, Sequence, Tuple
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView
+from bodyguards.agent.strategy_api import AgentView
 
 
 def _walk(start: core.Point, waypoints: Sequence[core.Point], distance: float) -> Tuple[core.Point, List[core.Point]]:

@@ -15,7 +15,7 @@ import math
 from typing import List, Optional
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 
 SEARCH = "search"  # ``memory["return_rule"]`` of a return that is a search
 SEEN_M = 1.0  # a place within this distance [m] of one already searched counts as searched

@@ -19,7 +19,7 @@ import math
 from typing import Callable, FrozenSet, List, Optional, Tuple
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.ring import is_predecessor, plan_ring_meeting, ring_neighbours
 
 Chooser = Callable[[AgentView, core.Point, List[core.Point]], Optional[core.Point]]

@@ -13,7 +13,7 @@ import time
 from typing import List, Optional, Sequence, Tuple
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import plan_operator

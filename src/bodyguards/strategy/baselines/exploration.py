@@ -17,7 +17,7 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot
 from bodyguards.strategy.holes import fill_unknown_holes
 

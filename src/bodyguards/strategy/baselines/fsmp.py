@@ -20,7 +20,7 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView
+from bodyguards.agent.strategy_api import AgentView
 from bodyguards.strategy.baselines.exploration import ExplorationRobot, is_open, near_any, visible_unknown
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot_params import RobotParams

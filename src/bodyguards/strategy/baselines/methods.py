@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import Callable, Dict, Optional
 
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.baselines.fsmp import FsmpRobot
 from bodyguards.strategy.baselines.poi import PoiRobot
 from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot, TimeTriggeredRobot

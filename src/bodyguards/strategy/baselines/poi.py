@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView
+from bodyguards.agent.strategy_api import AgentView
 from bodyguards.strategy.baselines.exploration import Candidate, ExplorationRobot, near_any
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot_params import RobotParams

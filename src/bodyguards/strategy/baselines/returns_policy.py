@@ -25,7 +25,7 @@ import math
 from typing import Optional
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import RETURN_BY_NEWS, BodyGuardsRobot, RobotParams, estimate_operator

@@ -19,7 +19,7 @@ import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView
+from bodyguards.agent.strategy_api import AgentView
 from bodyguards.strategy.baselines.exploration import ExplorationRobot, near_any, visible_unknown
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot_params import RobotParams

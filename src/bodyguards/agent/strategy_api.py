@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from typing import Dict, Optional, Protocol, Set, Tuple
 
 from bodyguards import core
-from bodyguards.sim.knowledge import Knowledge
+from bodyguards.agent.knowledge import Knowledge
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from typing import List, Optional
 import numpy as np
 
 from bodyguards import core
-from bodyguards.sim.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, operator_step
 

@@ -9,24 +9,11 @@ import sys
 import time
 from contextlib import ExitStack
 from pathlib import Path
-from typing import Callable, Dict
 
 from bodyguards.sim.engine import SimConfig
-from bodyguards.sim.metrics import summary
-from bodyguards.sim.reference import ReferenceStrategy
+from bodyguards.sim.metrics import format_summary, summary
 from bodyguards.sim.runner import build_simulation
-from bodyguards.strategy.baselines.methods import BASELINES
-from bodyguards.strategy.bodyguards import BodyGuardsStrategy
-from bodyguards.strategy.robot_params import RobotParams
-
-METHODS: Dict[str, Callable[[], object]] = {
-    "bodyguards": BodyGuardsStrategy,
-    # Ring meetings on (subsubsec:ring): implemented, not yet tuned to pay off.
-    "bodyguards-ring": lambda: BodyGuardsStrategy(robot=RobotParams(ring=True)),
-    "reference": ReferenceStrategy,
-    **BASELINES,  # Table I: tare, poi, fsmp, etc, ttc, nprz
-}
-
+from bodyguards.strategy.registry import METHODS
 
 GENERATED = "generated:"  # `bodyguards run generated:SEED`: the safety bench's world of that seed
 # Mission outcomes; anything else (an interrupted run) makes `bodyguards run` exit with status 1.
@@ -193,31 +180,3 @@ def _figures(sim, out: Path, plot: bool, gif: bool) -> list:
     if gif:
         paths.append(figures.mission_gif(sim, out / "mission.gif"))
     return paths
-
-
-def format_summary(result: dict) -> str:
-    """A two-column table of the headline figures."""
-    def fmt(v) -> str:
-        if v is None:
-            return "--"
-        return f"{v:.1f}" if isinstance(v, float) else str(v)
-
-    rows = [
-        ("status", result["status"]),
-        ("success (reached safely)", "yes" if result["success"] else "no"),
-        ("method", result["method"]),
-        ("robots", result["robots"]),
-        ("find time [s]", result["find_time_s"]),
-        ("reach time [s]", result["reach_time_s"]),
-        ("operator distance [m]", result["operator_distance_m"]),
-        ("return / meeting events", f"{result['return_events']} / {result['meeting_events']}"),
-        ("explored area [m2]", result["explored_area_m2"]),
-        ("explored fraction", f"{result['explored_fraction']:.2f}"),
-        ("operator received [m2]", result["operator_received_area_m2"]),
-        ("min adversary clearance [m]", result["min_adversary_clearance_m"]),
-        ("safety violations", result["safety_violations"]),
-        ("failed robots", ", ".join(f"{f['robot']} at {f['time_s']:g} s" for f in result["failed_robots"]) or None),
-        ("lost exchanges", result["lost_exchanges"]),
-        ("sim / wall time [s]", f"{result['sim_time_s']:.0f} / {result['wall_time_s']:.2f}"),
-    ]
-    return "\n".join(f"{k:<28} {fmt(v)}" for k, v in rows)
