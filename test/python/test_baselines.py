@@ -21,7 +21,6 @@ from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot, Ti
 from bodyguards.strategy.baselines.tare import TareParams, TareRobot, exploration_tour
 from bodyguards.strategy.operator import OperatorParams, plan_operator, safe_operator_map
 from bodyguards.strategy.registry import METHODS
-from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import BodyGuardsRobot
 from conftest import ascii_grid
 
@@ -228,7 +227,7 @@ def _returning_robot(strategy, news: bool = True, far_adversary_only: bool = Fal
     xs = np.arange(CORRIDOR.width)[None, :].repeat(CORRIDOR.height, 0)
     knowledge.observe(CORRIDOR, xs < 8, CONTACT, xs < 8)
     operator_view = knowledge.risk_view()
-    decision = plan_operator(OPERATOR_START, operator_view, [], GOAL, ReturnParams().operator_params())
+    decision = plan_operator(OPERATOR_START, operator_view, [], GOAL, OperatorParams())
     assert decision.path and not decision.to_goal
     news_plan = Plan(decision.path, "move", decision.target)
     view = AgentView("robot_0", 0, (6.5, 2.5), knowledge, _params(GOAL), last_operator_contact=CONTACT,

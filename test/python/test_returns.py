@@ -11,6 +11,7 @@ from ortools.linear_solver import pywraplp
 
 from bodyguards import core
 from bodyguards.strategy.meeting_lp import solve_meeting_lp
+from bodyguards.strategy.operator import OperatorParams
 from bodyguards.strategy.returns import (
     ReturnDecision,
     ReturnParams,
@@ -111,8 +112,7 @@ def test_merge_rejects_other_geometry():
 # --- params -------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name, value", [("risk_range", 0.0), ("sample_step", -1.0), ("min_cluster_size", 0),
-                                         ("hole_area", -0.1), ("spacing", math.nan), ("max_robot_candidates", 1),
+@pytest.mark.parametrize("name, value", [("spacing", math.nan), ("max_robot_candidates", 1),
                                          ("max_meeting_candidates", 0), ("margin", -1.0), ("spacing", math.inf),
                                          ("max_meeting_candidates", 2.5)])
 def test_params_are_validated(name, value):
@@ -151,7 +151,8 @@ GOAL = (3.5, 7.5)
 OPERATOR = (2.5, 2.5)
 TEMPORARY_GOAL = (19.5, 2.5)  # the east frontier of M-bar_h for these params
 OPERATOR_PATH = [(x + 0.5, 2.5) for x in range(3, 20)]
-PARAMS = ReturnParams(risk_range=2.0, sample_step=1.0)
+PARAMS = ReturnParams()
+MODEL = OperatorParams(risk_range=2.0, sample_step=1.0)  # the operator as the robot models it
 V_H = 1.0
 T = 100.0
 
@@ -168,7 +169,7 @@ def decide(robot_position, robot_path, robot=None, v_r=2.0, robot_adversaries=()
            params=PARAMS) -> ReturnDecision:
     robot = robot_map() if robot is None else robot
     return optimize_return(T, robot_position, robot_path, robot, robot, list(robot_adversaries), OPERATOR,
-                           operator_path, operator_map(), [], GOAL, v_r, V_H, params)
+                           operator_path, operator_map(), [], GOAL, v_r, V_H, params, MODEL)
 
 
 def in_room():
@@ -233,7 +234,7 @@ def test_a_robot_that_knows_nothing_new_does_not_return():
 def test_a_robot_that_knows_less_does_not_return():
     less = ascii_grid(["?" * 26] * 9)
     decision = optimize_return(T, (10.5, 3.5), [(12.5, 3.5)], operator_map(), less, [], OPERATOR, OPERATOR_PATH,
-                               operator_map(), [], GOAL, 2.0, V_H, PARAMS)
+                               operator_map(), [], GOAL, 2.0, V_H, PARAMS, MODEL)
     assert not decision.should_return
 
 
@@ -339,7 +340,7 @@ def test_a_fast_robot_maps_on_and_still_catches_the_operator_on_its_way():
 
 def test_one_meeting_candidate_is_the_temporary_goal():
     position, path = in_room()
-    decision = decide(position, path, params=ReturnParams(risk_range=2.0, sample_step=1.0, max_meeting_candidates=1))
+    decision = decide(position, path, params=ReturnParams(max_meeting_candidates=1))
     assert decision.best.meeting_point == TEMPORARY_GOAL
     assert decision.lp_solves <= PARAMS.max_robot_candidates
 
@@ -377,4 +378,4 @@ def test_bad_arguments_are_rejected():
         decide(position, path, params=None)
     with pytest.raises(ValueError, match="robot_map"):
         optimize_return(T, position, path, robot_map(), ascii_grid(["..", ".."]), [], OPERATOR, OPERATOR_PATH,
-                        operator_map(), [], GOAL, 1.0, 1.0, PARAMS)
+                        operator_map(), [], GOAL, 1.0, 1.0, PARAMS, MODEL)

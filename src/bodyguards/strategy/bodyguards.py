@@ -22,8 +22,8 @@ class BodyGuardsStrategy:
 
     def __init__(self, robot: Optional[RobotParams] = None, operator: Optional[OperatorParams] = None,
                  returns: Optional[ReturnParams] = None):
-        self.robot = BodyGuardsRobot(robot or RobotParams(), returns or ReturnParams())
         self.operator_params = operator or OperatorParams()
+        self.robot = BodyGuardsRobot(robot or RobotParams(), returns or ReturnParams(), self.operator_params)
 
     def plan_robot(self, t: float, robot: AgentView) -> Plan:
         """Exploration or a return event (``eq:next-frontier``, ``eq:sub-problem``)."""

@@ -43,13 +43,10 @@ Point = core.Point
 class ReturnParams:
     """Settings of the return optimisation.
 
+    How the operator reads a map (zones, clusters, holes) is its own
+    :class:`~bodyguards.strategy.operator.OperatorParams`, given to :func:`optimize_return`.
+
     Attributes:
-        risk_range: radius of the potential risk zones of ``def:TEZ`` [m], > 0.
-        sample_step: boundary sampling step of the zones [m], > 0.
-        min_cluster_size: frontier clusters smaller than this are ignored, both as zone
-            sources and as temporary goals [cells], >= 1.
-        hole_area: unknown pockets up to this area are filled before the safe maps
-            (:func:`~bodyguards.strategy.holes.fill_unknown_holes`) [m^2], >= 0.
         spacing: arc spacing of the candidate points along both plans [m], > 0.
         max_robot_candidates: most candidates ``p'_r``, the robot's position and its last
             waypoint included, >= 2.
@@ -57,39 +54,22 @@ class ReturnParams:
             included, >= 1.
         margin: candidates this close to the best objective are equally good; of those the
             latest departure wins [s], >= 0.
-        potential_zones: the operator's safe maps have potential risk zones (off for the
-            N-PRZ baseline, whose operator ignores them).
     """
 
-    risk_range: float = 3.0
-    sample_step: float = 0.4
-    min_cluster_size: int = 3
-    hole_area: float = 0.3
     spacing: float = 2.0
     max_robot_candidates: int = 8
     max_meeting_candidates: int = 8
     margin: float = 5.0
-    potential_zones: bool = True
 
     def __post_init__(self) -> None:
-        for name in ("risk_range", "sample_step", "spacing"):
-            value = getattr(self, name)
-            if not (is_real(value) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
-        for name in ("hole_area", "margin"):
-            value = getattr(self, name)
-            if not (is_real(value) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"{name}: must be a finite number >= 0, got {value!r}")
-        for name, lowest in (("min_cluster_size", 1), ("max_robot_candidates", 2), ("max_meeting_candidates", 1)):
+        if not (is_real(self.spacing) and math.isfinite(self.spacing) and self.spacing > 0):
+            raise ValueError(f"spacing: must be a finite number > 0, got {self.spacing!r}")
+        if not (is_real(self.margin) and math.isfinite(self.margin) and self.margin >= 0):
+            raise ValueError(f"margin: must be a finite number >= 0, got {self.margin!r}")
+        for name, lowest in (("max_robot_candidates", 2), ("max_meeting_candidates", 1)):
             value = getattr(self, name)
             if not (is_int(value) and value >= lowest):
                 raise ValueError(f"{name}: must be an integer >= {lowest}, got {value!r}")
-
-    def operator_params(self) -> OperatorParams:
-        """The operator strategy's parameters as the robots model them."""
-        return OperatorParams(risk_range=self.risk_range, sample_step=self.sample_step,
-                              min_cluster_size=self.min_cluster_size, hole_area=self.hole_area,
-                              potential_zones=self.potential_zones)
 
 
 @dataclass(frozen=True)
@@ -167,6 +147,7 @@ def optimize_return(
     v_r: float,
     v_h: float,
     params: ReturnParams = ReturnParams(),
+    operator: Optional[OperatorParams] = None,
 ) -> ReturnDecision:
     """Solve ``eq:sub-problem`` over candidate pairs and compare with not returning.
 
@@ -209,6 +190,8 @@ def optimize_return(
         v_r: robot speed [m/s], > 0.
         v_h: operator speed [m/s], > 0.
         params: settings.
+        operator: how the operator reads a map (the operator strategy's own parameters;
+            default ``OperatorParams()``).
 
     Returns:
         The decision; ``should_return`` tells whether the best plan is worth it.
@@ -218,6 +201,9 @@ def optimize_return(
     """
     if not isinstance(params, ReturnParams):
         raise ValueError(f"params: expected ReturnParams, got {type(params).__name__}")
+    operator = OperatorParams() if operator is None else operator
+    if not isinstance(operator, OperatorParams):
+        raise ValueError(f"operator: expected OperatorParams, got {type(operator).__name__}")
     if not (is_real(t) and math.isfinite(t)):
         raise ValueError(f"t: must be a finite time [s], got {t!r}")
     for name, speed in (("v_r", v_r), ("v_h", v_h)):
@@ -227,9 +213,9 @@ def optimize_return(
     operator_pts = polyline(operator_position, operator_path, "operator_path")
     merged = merge_maps(operator_view, robot_view)
 
-    before = safe_operator_map(operator_view, list(operator_adversaries), params.operator_params()).grid
+    before = safe_operator_map(operator_view, list(operator_adversaries), operator).grid
     after = via_estimate(merged, merge_adversaries(operator_adversaries, robot_adversaries), goal,
-                         params.operator_params())
+                         operator)
 
     operator_arcs = arc_lengths(operator_pts)
     temporary_goal = (float(operator_pts[-1][0]), float(operator_pts[-1][1]))

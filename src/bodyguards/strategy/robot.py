@@ -16,7 +16,7 @@ from bodyguards import core
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
-from bodyguards.strategy.operator import plan_operator
+from bodyguards.strategy.operator import OperatorParams, plan_operator
 from bodyguards.strategy.operator_estimate import estimate_operator
 from bodyguards.strategy.operator_search import search_plan
 from bodyguards.strategy.returns import ReturnParams, optimize_return
@@ -66,9 +66,19 @@ RETURN_WHEN_IDLE = "idle"
 class BodyGuardsRobot:
     """Plans one robot: explore the frontier that helps the operator most, return when it pays."""
 
-    def __init__(self, params: Optional[RobotParams] = None, return_params: Optional[ReturnParams] = None):
+    def __init__(self, params: Optional[RobotParams] = None, return_params: Optional[ReturnParams] = None,
+                 operator: Optional[OperatorParams] = None):
+        """A planner for every robot of a team.
+
+        Args:
+            params: the robot strategy's own parameters.
+            return_params: the return optimisation's.
+            operator: the operator strategy's parameters: the robots model its safe map with them
+                (give the strategy's own, so the model is the operator).
+        """
         self.params = params or RobotParams()
         self.return_params = return_params or ReturnParams()
+        self.operator_params = operator or OperatorParams()
 
     # ---- bookkeeping ---------------------------------------------------------------
     def _note_contact(self, robot: AgentView) -> bool:
@@ -97,7 +107,7 @@ class BodyGuardsRobot:
         if news is None or "operator_view" not in mem or mem.get("operator_replan", (None,))[0] == news.time:
             return False
         decision = plan_operator(news.position, mem["operator_view"], mem["operator_adversaries"], robot.params.goal,
-                                 self.return_params.operator_params())
+                                 self.operator_params)
         before = news.plan.target if news.plan.target is not None else news.position
         if not decision.path or math.dist(decision.target, before) <= 1.5 * robot.knowledge.grid.resolution:
             return False
@@ -169,16 +179,16 @@ class BodyGuardsRobot:
         unfilled again, since a small pocket in a wall line may be a doorway the sensor only
         grazed (found on ``tiny_corridor`` once detection reached as far as the sensor).
         """
-        p = self.params
+        p, op = self.params, self.operator_params
         view = robot.knowledge.risk_view()
-        for hole_area in (p.hole_area, 0.0):
+        for hole_area in (op.hole_area, 0.0):
             targets = fill_unknown_holes(view, hole_area) if hole_area > 0 else view
             if targets is not view and p.clear_blockers:
                 targets = unfill_blocking_pockets(view, targets, robot.knowledge.adversary_list(), operator_position,
-                                                  robot.params.goal, p.risk_range)
+                                                  robot.params.goal, op.risk_range)
             costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
-                                        robot.knowledge.adversary_list(), p.weights, p.risk_range, p.sample_step,
-                                        p.min_cluster_size, nav_map=robot.knowledge.grid)
+                                        robot.knowledge.adversary_list(), p.weights, op.risk_range, op.sample_step,
+                                        op.min_cluster_size, nav_map=robot.knowledge.grid)
             if any(math.isfinite(c.robot_distance) for c in costs):
                 break
         return targets, costs
@@ -190,9 +200,9 @@ class BodyGuardsRobot:
         (:func:`operator_blocker`), and the cell of it nearest that cut; (None, None) if none."""
         if not self.params.clear_blockers:
             return None, None
-        p = self.params
+        op = self.operator_params
         blocking = operator_blocker(targets, robot.knowledge.adversary_list(), operator_position, robot.params.goal,
-                                    p.risk_range, p.sample_step, p.min_cluster_size)
+                                    op.risk_range, op.sample_step, op.min_cluster_size)
         reachable = [c for c in costs if math.isfinite(c.robot_distance)]
         if blocking is None or not reachable:
             return None, None
@@ -253,7 +263,8 @@ class BodyGuardsRobot:
             near = nearest_frontier_cell(targets, c.frontier, operator_position)
             # Next to the operator the robot heads for the frontier's nearest cell, unless it
             # has given up on that one; then for the representative, like any other frontier.
-            close = math.dist(near, operator_position) <= p.risk_range + 1.0 and not given_up_on(near)
+            close = math.dist(near, operator_position) <= self.operator_params.risk_range + 1.0 \
+                and not given_up_on(near)
             if given_up_on(rep) and not close:
                 # The representative stays unseen from where the robot got to (a shadow behind a
                 # rock, say), but the rest of the cluster may hold the way on: try its cell
@@ -325,7 +336,7 @@ class BodyGuardsRobot:
             t, robot.position, list(explore.waypoints), robot.knowledge.grid, robot.knowledge.risk_view(),
             robot.knowledge.adversary_list(), op_position, op_path, mem["operator_view"],
             mem["operator_adversaries"], robot.params.goal, robot.params.robot_speed, robot.params.operator_speed,
-            self.return_params,
+            self.return_params, self.operator_params,
         )
         self._timing(robot, "return_opt", t0)
         best = decision.best

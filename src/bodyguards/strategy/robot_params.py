@@ -11,12 +11,11 @@ from bodyguards.strategy.frontier_cost import FrontierWeights
 class RobotParams:
     """Parameters of the robot strategy.
 
+    The zones, clusters and holes of the operator's safe map, which the robot's frontier costs
+    model, are the operator's own :class:`~bodyguards.strategy.operator.OperatorParams`.
+
     Attributes:
         weights: ``w1``, ``w2`` of ``eq:next-frontier``.
-        risk_range: radius of potential risk zones [m].
-        sample_step: boundary sampling of the zones [m].
-        min_cluster_size: frontier clusters smaller than this are ignored [cells].
-        hole_area: unknown pockets up to this area are obstacles [m^2].
         switch_margin: ``eq:update_frontier``: take a new frontier only when its cost is lower
             than the current one's by this much [m].
         peer_radius: frontiers this close to another robot's target [m] ...
@@ -36,10 +35,6 @@ class RobotParams:
     """
 
     weights: FrontierWeights = field(default_factory=FrontierWeights)
-    risk_range: float = 3.0
-    sample_step: float = 0.4
-    min_cluster_size: int = 3
-    hole_area: float = 0.3
     switch_margin: float = 2.0
     peer_radius: float = 4.0
     peer_penalty: float = 20.0

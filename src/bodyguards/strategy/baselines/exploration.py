@@ -80,8 +80,9 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
         return is_open(targets, point)
 
     def _explore(self, t: float, robot: AgentView) -> Plan:
+        # Holes and frontier clusters are read as the operator reads them (its OperatorParams).
         view = robot.knowledge.risk_view()
-        targets = fill_unknown_holes(view, self.params.hole_area)
+        targets = fill_unknown_holes(view, self.operator_params.hole_area)
         given_up: List[core.Point] = robot.memory.setdefault("given_up", [])
         current = robot.plan
         if current.mode == "explore" and current.target is not None:
@@ -94,7 +95,7 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
         if goal is None:
             # Nothing else left: the pockets open to free space, where the operator fears an
             # adversary may hide (holes.pocket_zones), are explored last.
-            targets = fill_unknown_holes(view, self.params.hole_area, sealed_only=True)
+            targets = fill_unknown_holes(view, self.operator_params.hole_area, sealed_only=True)
             goal = self._choose_target(t, robot, targets, given_up)
         if goal is None:
             return Plan((), "idle")
@@ -107,7 +108,7 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
     def _candidates(self, robot: AgentView, targets: core.GridMap, given_up: Sequence[core.Point]
                     ) -> List[Candidate]:
         """Reachable frontier clusters of ``targets``, nearest first, none next to a given-up point."""
-        fronts = core.frontiers(targets, min_cluster_size=self.params.min_cluster_size)
+        fronts = core.frontiers(targets, min_cluster_size=self.operator_params.min_cluster_size)
         if not fronts:
             return []
         field = core.distance_field(robot.knowledge.grid, robot.position)

@@ -22,7 +22,6 @@ from bodyguards.strategy.baselines.poi import PoiRobot
 from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot, TimeTriggeredRobot
 from bodyguards.strategy.baselines.tare import TareRobot
 from bodyguards.strategy.operator import OperatorParams, operator_step
-from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import BodyGuardsRobot
 
 
@@ -32,13 +31,16 @@ class BaselineStrategy:
     Args:
         name: the method's name (``summary.json``'s ``method``).
         robot: plans every robot.
-        operator: parameters of the operator strategy.
+        operator: parameters of the operator strategy; the robots must model the same.
     """
 
     def __init__(self, name: str, robot: BodyGuardsRobot, operator: Optional[OperatorParams] = None):
         self.name = name
         self.robot = robot
         self.operator_params = operator or OperatorParams()
+        if robot.operator_params != self.operator_params:
+            raise ValueError(f"{name}: the robots model an operator with {robot.operator_params}, "
+                             f"but the operator runs with {self.operator_params}")
 
     def plan_robot(self, t: float, robot: AgentView) -> Plan:
         """The robot's next plan at time ``t`` [s]."""
@@ -55,8 +57,8 @@ def nprz_strategy() -> BaselineStrategy:
     Only known risk regions are unsafe; the operator walks up to the edge of its cleared map.
     A run in which it enters a risk region is a failure (``summary.json``'s ``success``).
     """
-    return BaselineStrategy("nprz", BodyGuardsRobot(return_params=ReturnParams(potential_zones=False)),
-                            OperatorParams(potential_zones=False))
+    blind = OperatorParams(potential_zones=False)
+    return BaselineStrategy("nprz", BodyGuardsRobot(operator=blind), blind)
 
 
 def ttc_strategy(period: float = 60.0) -> BaselineStrategy:

@@ -27,6 +27,7 @@ from typing import Optional
 from bodyguards import core
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.news import news_moves_operator
+from bodyguards.strategy.operator import OperatorParams
 from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import RETURN_BY_NEWS, BodyGuardsRobot, RobotParams, estimate_operator
 
@@ -76,8 +77,8 @@ def return_to_temporary_goal(t: float, robot: AgentView, rule: str) -> Optional[
 class EventTriggeredRobot(BodyGuardsRobot):
     """ETC: BodyGuards exploration; returns only to an operator waiting at its temporary goal.
 
-    The operator model of the news test comes from ``return_params`` (its potential risk
-    zones, cluster size, holes), as in the BodyGuards return optimisation.
+    The operator model of the news test is ``operator`` (its potential risk zones, cluster
+    size, holes), as in the BodyGuards return optimisation.
 
     Args:
         news_test: return only with news that would move the operator on; off, any news
@@ -85,8 +86,8 @@ class EventTriggeredRobot(BodyGuardsRobot):
     """
 
     def __init__(self, params: Optional[RobotParams] = None, return_params: Optional[ReturnParams] = None,
-                 news_test: bool = True):
-        super().__init__(params, return_params)
+                 news_test: bool = True, operator: Optional[OperatorParams] = None):
+        super().__init__(params, return_params, operator)
         self.news_test = news_test
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
@@ -103,7 +104,7 @@ class EventTriggeredRobot(BodyGuardsRobot):
             return explore
         mem["etc_next_check"] = t + self.params.return_period
         mem["etc_checked_version"] = robot.knowledge.version
-        if not news_moves_operator(t, robot, self.return_params.operator_params(), estimate_operator(robot, t)):
+        if not news_moves_operator(t, robot, self.operator_params, estimate_operator(robot, t)):
             return explore
         back = return_to_temporary_goal(t, robot, RETURN_BY_NEWS)
         return back if back is not None else explore
