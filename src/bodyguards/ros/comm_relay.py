@@ -59,7 +59,6 @@ class RelayParams:
     inbox: str
     mission: str
     worlds_dir: str
-    comm_range: float
     startup_timeout: float
     quality_threshold: float
     link_timeout: float
@@ -74,6 +73,8 @@ class RelayParams:
 
 def read_params() -> RelayParams:
     """All of the node's parameters, checked."""
+    # The strategies model eq:com with the briefing's range; the relay must not apply another.
+    params.refuse("comm_range", "the mission briefing (the mission file's comm_range, or sim_node's ~comm_range)")
     mode = params.get("mode", "sim", str, choices=("sim", "hardware"))
     agents = [str(a) for a in params.get("agents", [], list)]
     for name in agents:
@@ -94,7 +95,6 @@ def read_params() -> RelayParams:
         inbox=params.get("inbox", "/{name}/packets_in", str),
         mission=params.get("mission", "", str),
         worlds_dir=params.get("worlds_dir", "", str),
-        comm_range=params.get("comm_range", 0.0, float),
         startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
         quality_threshold=params.get("quality_threshold", 0.0, float),
         link_timeout=params.get("link_timeout", 2.0, float, minimum=0.0),
@@ -142,8 +142,7 @@ class CommRelay:
                 packet_loss = loaded.faults.packet_loss
             # The team and range as the sim node announced them (it may override the file's).
             mission = params.wait_for_briefing(p.startup_timeout)
-            comm_range = p.comm_range if p.comm_range > 0 else mission.comm_range
-            self.simulated = SimulatedLinks(truth, comm_range)
+            self.simulated = SimulatedLinks(truth, mission.comm_range)
             if not p.agents:
                 p = replace(p, agents=["operator", *(f"robot_{i}" for i in range(mission.robots))])
         if not p.receivers:

@@ -57,6 +57,17 @@ def get(name: str, default: Any, kind: type = float, minimum: Optional[float] = 
     return value
 
 
+def refuse(name: str, source: str) -> None:
+    """Refuses the private parameter ``~name`` if it is set: its value has one source, ``source``.
+
+    Raises:
+        ParamError: naming both places.
+    """
+    if rospy.has_param("~" + name):
+        raise ParamError(f"~{name} ({rospy.get_param('~' + name)!r}) is not read here: its one source is "
+                         f"{source}; set it there")
+
+
 def wait_for_briefing(timeout: float) -> MissionParams:
     """The mission briefing from ``/mission`` (goal in the world frame), waiting up to ``timeout`` [s wall]."""
     deadline = time.monotonic() + timeout
