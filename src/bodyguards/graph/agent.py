@@ -18,11 +18,11 @@ import numpy as np
 from bodyguards import core
 from bodyguards.agent.comm import EVENT_GAP_S
 from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.names import OPERATOR, robot_index
 from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
 from bodyguards.graph.following import remaining
 from bodyguards.graph.frames import GridGeometry, Pose2D, union_geometry, warp
 from bodyguards.graph.packets import (
-    OPERATOR,
     AdversaryIds,
     Packet,
     PacketError,
@@ -30,7 +30,6 @@ from bodyguards.graph.packets import (
     incoming_knowledge,
     packet_of,
     reframe_knowledge,
-    robot_index,
 )
 
 MAX_UNACKED = 16  # a robot's packets kept for the operator's ack (at 2 s apart: the last 32 s)

@@ -17,11 +17,10 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.names import OPERATOR, is_agent
 from bodyguards.agent.strategy_api import AgentView, OperatorNews, PeerNews, Plan
 from bodyguards.graph.frames import GridGeometry, Pose2D, bounding_geometry, transform_points, warp
 
-OPERATOR = "operator"
-_AGENT = re.compile(r"^(operator|robot_[0-9]+)$")
 _SIM_ADVERSARY = re.compile(r"^adv_([0-9]+)$")
 _FREE_KEYS = 1 << 20  # keys of adversaries with names not of the form adv_<k>
 
@@ -35,20 +34,6 @@ class PacketError(ValueError):
     def __init__(self, message: str, reason: str = "other"):
         super().__init__(message)
         self.reason = reason
-
-
-def is_agent(name: str) -> bool:
-    """True for ``operator`` and ``robot_<i>``."""
-    return bool(_AGENT.match(name))
-
-
-def robot_index(name: str) -> int:
-    """The ``i`` of ``robot_<i>``; -1 for the operator."""
-    if name == OPERATOR:
-        return -1
-    if not is_agent(name):
-        raise ValueError(f"name: expected 'operator' or 'robot_<i>', got {name!r}")
-    return int(name.rsplit("_", 1)[1])
 
 
 @dataclass(frozen=True)

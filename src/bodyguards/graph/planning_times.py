@@ -12,7 +12,7 @@ import math
 import re
 from typing import Dict, List, Sequence, Tuple
 
-from bodyguards.graph.packets import is_agent
+from bodyguards.agent.names import is_agent
 
 _KIND = re.compile(r"^[a-z][a-z0-9_]{0,31}$")
 MAX_SAMPLES = 10_000  # a report with more calls than this is malformed

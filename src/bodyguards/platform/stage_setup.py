@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Sequence, Tuple
 
 from bodyguards import core
+from bodyguards.agent.names import robot_name
 from bodyguards.platform.diff_drive import DiffDrive, DriveLimits
 from bodyguards.platform.footprint import Footprint
 from bodyguards.platform.laser import LaserConfig
@@ -144,7 +145,7 @@ def load_setup(
             start = info.pose
         else:
             start = _free_pose(truth, body, anchor or (specs[0].start[:2] if specs else None), specs)
-        name = f"robot_{i}"
+        name = robot_name(i)
         if DiffDrive(truth, body, limits, start).collides(start):
             raise ValueError(f"{name}: start pose ({start[0]:g}, {start[1]:g}) puts its footprint in an obstacle")
         specs.append(RobotSpec(name, start, body, laser, limits))

@@ -33,11 +33,12 @@ from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
 from bodyguards.agent.comm import EVENT_GAP_S
+from bodyguards.agent.names import OPERATOR, is_agent, robot_name
 from bodyguards.graph.briefing import resolve_mission
 from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, RelayFaults, SimulatedLinks
-from bodyguards.graph.packets import Packet, PacketError, is_agent, transform_packet
+from bodyguards.graph.packets import Packet, PacketError, transform_packet
 from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, LinkState
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
@@ -144,7 +145,7 @@ class CommRelay:
             mission = params.wait_for_briefing(p.startup_timeout)
             self.simulated = SimulatedLinks(truth, mission.comm_range)
             if not p.agents:
-                p = replace(p, agents=["operator", *(f"robot_{i}" for i in range(mission.robots))])
+                p = replace(p, agents=[OPERATOR, *(robot_name(i) for i in range(mission.robots))])
         if not p.receivers:
             p = replace(p, receivers=list(p.agents))
         self.p = p

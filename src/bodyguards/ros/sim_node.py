@@ -39,6 +39,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, String
 
 from bodyguards import core
+from bodyguards.agent.names import robot_index
 from bodyguards.graph import briefing
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.planning_times import add_report, check_report
@@ -288,7 +289,7 @@ class SimNode:
         knowledge = robot.view.knowledge
         if len(knowledge.detected) != self._detected.get(name):
             self._detected[name] = len(knowledge.detected)
-            index = int(name.rsplit("_", 1)[1])
+            index = robot_index(name)
             local = self.world.frame(name).inverse()
             found = {f"adv_{k}": core.Adversary(local.apply(a.position), a.risk_range)
                      for k, a in self.world.detected(index).items()}

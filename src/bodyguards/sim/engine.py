@@ -12,6 +12,7 @@ import numpy as np
 from bodyguards import core
 from bodyguards.agent import comm
 from bodyguards.agent.knowledge import Knowledge
+from bodyguards.agent.names import robot_name
 from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
 from bodyguards.sim.faults import FaultModel, cell_shift, registered_scan
 from bodyguards.sim.safety import SafetyMonitor
@@ -108,7 +109,7 @@ class Simulation:
         self.operator = Agent(AgentView("operator", -1, start, Knowledge.unknown_like(truth), params),
                               params.operator_speed)
         self.robots = [
-            Agent(AgentView(f"robot_{i}", i, p, Knowledge.unknown_like(truth), params), params.robot_speed,
+            Agent(AgentView(robot_name(i), i, p, Knowledge.unknown_like(truth), params), params.robot_speed,
                   turn_rate=params.turn_rate)
             for i, p in enumerate(robot_starts)
         ]

@@ -19,6 +19,7 @@ import math
 from typing import Callable, FrozenSet, List, Optional, Tuple
 
 from bodyguards import core
+from bodyguards.agent.names import robot_index, robot_name
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.ring import is_predecessor, plan_ring_meeting, ring_neighbours
 
@@ -42,7 +43,7 @@ def ring_gone(robot: AgentView) -> FrozenSet[int]:
         return frozenset()
     for name in [n for n, when in marks.items() if n in robot.peers and robot.peers[n].time > when]:
         del marks[name]
-    return frozenset(int(name.rsplit("_", 1)[1]) for name in marks)
+    return frozenset(robot_index(name) for name in marks)
 
 
 def _leg_time(robot: AgentView, start: core.Point, goal: core.Point) -> float:
@@ -76,7 +77,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser, horiz
     me = robot.index
     gone = ring_gone(robot)
     for j in ring_neighbours(me, robots, gone):
-        name = f"robot_{j}"
+        name = robot_name(j)
         peer = robot.peers.get(name)
         if name not in robot.contacts or peer is None or t - peer.time > RECENT:
             continue
@@ -125,7 +126,7 @@ def adopt_postponed(t: float, robot: AgentView, robots: int) -> None:
     """
     gone = ring_gone(robot)
     for j in ring_neighbours(robot.index, robots, gone):
-        name = f"robot_{j}"
+        name = robot_name(j)
         mine, theirs = robot.appointments.get(name), _offer(t, robot, name)
         if mine is None or theirs is None or not is_predecessor(j, robot.index, robots, gone):
             continue

@@ -13,6 +13,7 @@ import time
 from typing import List, Optional, Sequence, Tuple
 
 from bodyguards import core
+from bodyguards.agent.names import robot_index
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
@@ -46,12 +47,6 @@ def _passed(plan: Plan, point: core.Point) -> bool:
 
 def _appointment_points(robot: AgentView) -> List[core.Point]:
     return [point for point, _ in robot.appointments.values()]
-
-
-def _index(name: str) -> int:
-    """The index in a robot name such as "robot_2" (a large number for anything else)."""
-    tail = name.rsplit("_", 1)[-1]
-    return int(tail) if tail.isdigit() else 1 << 30
 
 
 # Why a robot set off to the operator (``memory["return_rule"]``, ``summary.json``'s
@@ -149,7 +144,7 @@ class BodyGuardsRobot:
         if tail is not None:
             self._timing(robot, "meeting", t0)
             peer = mem["ring_peer"]
-            if is_predecessor(robot.index, _index(peer), n, ring_gone(robot)):
+            if is_predecessor(robot.index, robot_index(peer), n, ring_gone(robot)):
                 # subsubsec:integration-return-event: the predecessor, who has the latest
                 # news, decides now whether to see the operator before the next meeting.
                 mem["next_return_check"] = -math.inf
@@ -242,7 +237,7 @@ class BodyGuardsRobot:
         # Plans older than peer_plan_timeout are dropped: a failed or far robot's old target
         # must not keep others away.
         peers = [plan.target for name, (heard, plan) in robot.peer_plans.items()
-                 if plan.target is not None and plan.mode == "explore" and _index(name) < robot.index
+                 if plan.target is not None and plan.mode == "explore" and robot_index(name) < robot.index
                  and t - heard <= p.peer_plan_timeout]
 
         given_up_radius = 1.5 * nav.resolution  # the same or the next cell

@@ -17,6 +17,7 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.names import robot_index
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot
 from bodyguards.strategy.holes import fill_unknown_holes
@@ -128,7 +129,6 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
         """
         out = []
         for name, (_, plan) in sorted(robot.peer_plans.items()):
-            tail = name.rsplit("_", 1)[-1]
-            if plan.mode == "explore" and plan.target is not None and tail.isdigit() and int(tail) < robot.index:
+            if plan.mode == "explore" and plan.target is not None and robot_index(name) < robot.index:
                 out.append(plan.target)
         return out
