@@ -121,3 +121,59 @@ def block_any(
         counts += table[np.ix_(a, c0)]
         out[start:start + step] = counts > 0
     return out
+
+
+def fill_polygon(mask: np.ndarray, origin: Tuple[float, float], resolution: float, polygon: np.ndarray) -> None:
+    """Set every cell of ``mask`` that the polygon overlaps with positive area.
+
+    A cell is set when its centre lies inside the polygon (even-odd rule) or when an
+    edge passes through the cell's interior; an edge running exactly along a cell's
+    side sets neither neighbour, and a polygon without area (a zero-width wall) still
+    sets the cells its edges cross.
+
+    Args:
+        mask: ``(rows, cols)`` bool array, row 0 at ``origin``'s y; updated in place.
+        origin: world position of the lower-left corner of cell (0, 0) [m].
+        resolution: cell size [m].
+        polygon: ``(n, 2)`` corners [m], in order.
+    """
+    pts = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
+    if len(pts) < 2 or not np.isfinite(pts).all():
+        return
+    rows, cols = mask.shape
+    eps = 1e-7 * resolution
+    grid_pts = (pts - np.asarray(origin, dtype=np.float64)) / resolution  # in cells
+    c_lo, r_lo = np.floor(grid_pts.min(axis=0)).astype(np.int64)
+    c_hi, r_hi = np.ceil(grid_pts.max(axis=0)).astype(np.int64)
+    c_lo, r_lo = max(c_lo, 0), max(r_lo, 0)
+    c_hi, r_hi = min(c_hi, cols), min(r_hi, rows)
+    if c_lo >= c_hi or r_lo >= r_hi:
+        return
+    cx = np.arange(c_lo, c_hi, dtype=np.float64)[None, :]
+    cy = np.arange(r_lo, r_hi, dtype=np.float64)[:, None]
+    inside = np.zeros((r_hi - r_lo, c_hi - c_lo), dtype=bool)
+    eps_cells = eps / resolution
+    for (ax, ay), (bx, by) in zip(grid_pts, np.roll(grid_pts, -1, axis=0)):
+        # centre of cell (i, j) is (j + 0.5, i + 0.5) in cell units: even-odd crossing
+        mx, my = cx + 0.5, cy + 0.5
+        if ay != by:
+            crosses = (ay > my) != (by > my)
+            x_at = ax + (my - ay) * (bx - ax) / (by - ay)
+            inside ^= crosses & (mx < x_at)
+        inside |= _edge_through_cells(ax, ay, bx, by, cx, cy, eps_cells)
+    mask[r_lo:r_hi, c_lo:c_hi] |= inside
+
+
+def _edge_through_cells(ax: float, ay: float, bx: float, by: float, cx: np.ndarray, cy: np.ndarray,
+                        eps: float) -> np.ndarray:
+    """Cells (unit squares with lower-left corners ``(cx, cy)``) whose interior the segment crosses."""
+    hit = (max(ax, bx) > cx + eps) & (min(ax, bx) < cx + 1 - eps)
+    hit = hit & (max(ay, by) > cy + eps) & (min(ay, by) < cy + 1 - eps)
+    nx, ny = ay - by, bx - ax  # normal of the segment
+    length = math.hypot(nx, ny)
+    if length == 0:
+        return np.zeros_like(hit)
+    d = [nx * (cx + dx - ax) + ny * (cy + dy - ay) for dx in (0, 1) for dy in (0, 1)]
+    d_min = np.minimum(np.minimum(d[0], d[1]), np.minimum(d[2], d[3]))
+    d_max = np.maximum(np.maximum(d[0], d[1]), np.maximum(d[2], d[3]))
+    return hit & (d_min < -eps * length) & (d_max > eps * length)

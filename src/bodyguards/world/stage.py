@@ -1,45 +1,61 @@
-"""Player/Stage ``.world`` files: parse them and rasterise their floorplans to a grid.
+"""Player/Stage ``.world`` files: parse them and rasterise the whole world to a grid.
 
 Files are read as Stage's ``worldfile.cc`` reads them (comments, strings, vectors,
 nested blocks, ``include``, ``define NAME BASE ( ... )`` chains, top-level settings);
-see :func:`parse_world`. :func:`load_stage_world` then rasterises every floorplan
-bitmap the way Stage places it: the image is scaled to the model's ``size`` and
-centred on its ``pose`` (plus its ``origin`` offset), its top row at the model's max
-y, dark pixels (< 128) solid. Only yaws that are multiples of 90 degrees are supported.
+see :func:`parse_world`. Which words are understood, and which are accepted and
+ignored on purpose, is the table in :mod:`~bodyguards.world.stage_vocabulary`.
 
-Differences from Stage, deliberately: Stage scales the bounding box of a bitmap's dark
-pixels (plus the image border when ``boundary 1``) to ``size``; here the whole image is
-scaled, which is the same whenever the image has a dark border or ``boundary 1`` is
-set. Models without a bitmap (Stage's solid boxes) are not rasterised.
+:func:`load_stage_world` then builds the ground truth:
+
+* Floorplans (top-level models with a ``bitmap``) set the grid's extent: each image is
+  scaled to the model's ``size`` and centred on its ``pose`` (plus its ``origin``), its
+  top row at the model's max y, dark pixels (< 128) solid, ``boundary 1`` a wall on its
+  rim. Only yaws that are multiples of 90 degrees are supported for floorplans.
+* Every other model that is an obstacle (``obstacle_return`` 1, Stage's default; not a
+  ``position`` model or part of one) is rasterised at its pose from its ``block``
+  polygons, its ``bitmap`` or its ``size`` box, as :mod:`._stage_shapes` describes,
+  at any yaw. A block entirely above the robots' height, or below the floor, does not
+  block. A cell is occupied when a solid overlaps it with positive area.
+
+Differences from Stage, deliberately: Stage scales the bounding box of a floorplan
+bitmap's dark pixels (plus the image border when ``boundary 1``) to ``size``; here the
+whole image is scaled, which is the same whenever the image has a dark border or
+``boundary 1`` is set. Nested bitmaps are fitted by their dark pixels, as in Stage.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from bodyguards import core
 from bodyguards.world import _raster
-from bodyguards.world._stage_parser import Property, StageFile, StageModel, Value, parse
+from bodyguards.world._stage_parser import StageFile, StageModel, Value, parse
+from bodyguards.world._stage_shapes import (
+    DARK_BELOW,
+    Placed,
+    Solid,
+    bitmap_path,
+    is_obstacle,
+    placed,
+    robot_height,
+    size_of,
+    solids,
+)
+from bodyguards.world._stage_values import Pose, Units, compose, number, pose_of, show, truthy, vector
 from bodyguards.world.errors import PathLike, WorldError
+from bodyguards.world.stage_vocabulary import MODEL_TYPES
 
 __all__ = ["BUILTIN_TYPES", "StageFile", "StageModel", "StageWorld", "load_stage_world", "parse_world"]
 
-BUILTIN_TYPES = frozenset(
-    {
-        "model", "floorplan", "position", "ranger", "laser", "sensor", "camera", "fiducial", "blobfinder",
-        "gripper", "actuator", "window", "bumper", "blinkenlight", "wifi", "lightindicator",
-    }
-)
+BUILTIN_TYPES = frozenset(MODEL_TYPES)
 DEFAULT_RESOLUTION = 0.05
-DARK_BELOW = 128
+DEFAULT_ROBOT_HEIGHT = 0.5  # [m] when the world has no position model to measure
 _RANGE_KINDS = ("ranger", "laser", "sensor")
-
-Pose = Tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -48,7 +64,8 @@ class StageWorld:
 
     Attributes:
         path: the world file.
-        grid: the rasterised floorplans (occupied outside them).
+        grid: the ground truth: floorplans and obstacle models (occupied outside
+            every floorplan).
         start_poses: global ``(x [m], y [m], yaw [rad])`` of each ``position`` model
             with a ``pose``, in file order.
         rangers: one dict per range sensor, with ``type``, ``kind`` (``ranger``,
@@ -57,6 +74,11 @@ class StageWorld:
             ``samples`` and ``range`` ``(min, max)`` [m].
         settings: top-level settings, e.g. ``{"resolution": 0.02, "interval_sim": 100}``.
         models: the parsed top-level models.
+        robots: one dict per ``position`` model with a ``pose``, in file order:
+            ``name`` (its name, else its type), ``type``, ``pose`` and ``size``
+            ``(x, y, z)`` [m].
+        obstacles: the models rasterised as obstacles (floorplans not included).
+        robot_height: solids entirely at or above it do not block [m].
     """
 
     path: Path
@@ -65,6 +87,9 @@ class StageWorld:
     rangers: List[Dict[str, Any]]
     settings: Dict[str, Value]
     models: List[StageModel]
+    robots: List[Dict[str, Any]] = field(default_factory=list)
+    obstacles: List[StageModel] = field(default_factory=list)
+    robot_height: float = DEFAULT_ROBOT_HEIGHT
 
 
 def parse_world(path: PathLike) -> StageFile:
@@ -83,123 +108,78 @@ def parse_world(path: PathLike) -> StageFile:
     return parse(Path(path), BUILTIN_TYPES)
 
 
-def load_stage_world(path: PathLike, resolution: Optional[float] = None) -> StageWorld:
-    """Load a Stage world and rasterise its floorplans.
+def load_stage_world(path: PathLike, resolution: Optional[float] = None,
+                     robot_height: Optional[float] = None) -> StageWorld:
+    """Load a Stage world and rasterise its floorplans and obstacle models.
 
     Args:
         path: the ``.world`` file.
         resolution: grid cell size [m]; default the world's top-level ``resolution``,
             else 0.05.
+        robot_height: solids whose bottom is at or above this height [m] do not
+            block; default the top of the world's tallest ``position`` model, else
+            :data:`DEFAULT_ROBOT_HEIGHT`.
 
     Returns:
         The world; its grid spans the bounding box of all floorplans, cells outside
         every floorplan occupied.
 
     Raises:
-        WorldError: at ``file:line`` for parse errors, malformed properties, missing
-            or unreadable bitmaps, non-axis-aligned floorplans, or a world without a
-            floorplan bitmap.
+        WorldError: at ``file:line`` for parse errors, malformed properties or blocks,
+            missing or unreadable bitmaps, non-axis-aligned floorplans, a ``block``
+            outside a model, or a world without a floorplan bitmap.
     """
     world_file = parse_world(path)
-    units = _Units(world_file)
+    units = Units(world_file)
     res = _resolution(world_file, units, resolution)
-    placed = list(_placed(world_file.models, units))
-    floorplans = [(m, pose) for m, pose, owner, _ in placed if owner is None and _is_floorplan(m)]
+    items = list(placed(world_file.models, units))
+    for item in items:
+        if item.model.kind == "block" and item.parent is None:
+            raise WorldError("block: only allowed inside a model", item.model.path, item.model.line)
+    floorplans = [(p.model, p.pose) for p in items if _is_floorplan(p)]
     if not floorplans:
         raise WorldError("no floorplan model with a bitmap: nothing to rasterise", world_file.path, 1)
     setting = world_file.settings.get("resolution") if resolution is None else None
     grid = _rasterise(world_file.path, floorplans, res, units,
                       (setting.path, setting.line) if setting is not None else None)
-    starts = [pose for m, pose, _, _ in placed if m.is_a("position") and "pose" in m.props]
-    rangers = [r for m, _, owner, parent in placed for r in _ranger_entries(m, owner, parent, units)]
+    height = robot_height if robot_height is not None else _robot_height(items, units)
+    obstacles = [p for p in items if is_obstacle(p) and not _is_floorplan(p)]
+    blocking = [s for p in obstacles for s in solids(p, units, world_file.path) if s.z[1] > 0 and s.z[0] < height]
+    grid = _with_solids(grid, blocking)
+    robots = [p for p in items if p.model.is_a("position") and "pose" in p.model.props]
+    starts = [p.pose for p in robots]
+    rangers = [r for p in items for r in _ranger_entries(p.model, p.owner, p.parent, units)]
     settings = {name: prop.value for name, prop in world_file.settings.items()}
-    return StageWorld(world_file.path, grid, starts, rangers, settings, list(world_file.models))
+    robot_list = [{"name": p.model.name or p.model.type, "type": p.model.type, "pose": p.pose,
+                   "size": size_of(p.model, units)} for p in robots]
+    return StageWorld(world_file.path, grid, starts, rangers, settings, list(world_file.models), robot_list,
+                      [p.model for p in obstacles], height)
 
 
-class _Units:
-    """``unit_length`` / ``unit_angle`` settings (metres and degrees by default)."""
-
-    def __init__(self, world_file: StageFile) -> None:
-        self.length = 1.0
-        self.angle = math.pi / 180.0  # file angle unit -> radians
-        self.to_degrees = 1.0  # file angle unit -> degrees
-        prop = world_file.settings.get("unit_length")
-        if prop is not None:
-            factors = {"m": 1.0, "cm": 0.01, "mm": 0.001}
-            if prop.value not in factors:
-                raise WorldError(f'unit_length: expected "m", "cm" or "mm", got {_show(prop.value)}', prop.path,
-                                 prop.line)
-            self.length = factors[str(prop.value)]
-        prop = world_file.settings.get("unit_angle")
-        if prop is not None:
-            factors = {"degrees": math.pi / 180.0, "radians": 1.0}
-            if prop.value not in factors:
-                raise WorldError(f'unit_angle: expected "degrees" or "radians", got {_show(prop.value)}',
-                                 prop.path, prop.line)
-            self.angle = factors[str(prop.value)]
-            self.to_degrees = math.degrees(self.angle)
+def _robot_height(items: List[Placed], units: Units) -> float:
+    return robot_height(items, units, DEFAULT_ROBOT_HEIGHT)
 
 
-def _show(value: Value) -> str:
-    if isinstance(value, tuple):
-        return "[ " + " ".join(_show(v) for v in value) + " ]"
-    return f'"{value}"' if isinstance(value, str) else repr(value)
+def _with_solids(grid: core.GridMap, blocking: List[Solid]) -> core.GridMap:
+    """``grid`` with every cell a solid overlaps occupied."""
+    if not blocking:
+        return grid
+    mask = np.zeros(grid.shape, dtype=bool)
+    for solid in blocking:
+        _raster.fill_polygon(mask, grid.origin, grid.resolution, solid.polygon)
+    data = grid.data.copy()
+    data[mask] = core.OCCUPIED
+    return core.GridMap(data, grid.resolution, grid.origin)
 
 
-def _number(prop: Property, name: str, positive: bool = False) -> float:
-    value = prop.value
-    ok = isinstance(value, (int, float)) and math.isfinite(value) and (value > 0 or not positive)
-    if not ok:
-        what = "a positive number" if positive else "a number"
-        raise WorldError(f"{name}: expected {what}, got {_show(value)}", prop.path, prop.line)
-    return float(value)
+def _is_floorplan(item: Placed) -> bool:
+    """A top-level bitmap model that is no robot, sensor or window: it sets the map's extent."""
+    model = item.model
+    return (item.parent is None and "bitmap" in model.props
+            and not any(model.is_a(k) for k in ("position", "window", "block", *_RANGE_KINDS)))
 
 
-def _vector(prop: Property, name: str, lengths: Sequence[int]) -> Tuple[float, ...]:
-    value = prop.value
-    ok = (
-        isinstance(value, tuple)
-        and len(value) in lengths
-        and all(isinstance(v, (int, float)) and math.isfinite(v) for v in value)
-    )
-    if not ok:
-        sizes = " or ".join(str(n) for n in lengths)
-        raise WorldError(f"{name}: expected a vector of {sizes} numbers, got {_show(value)}", prop.path, prop.line)
-    return tuple(float(v) for v in value)
-
-
-def _pose_of(model: StageModel, key: str, units: _Units) -> Pose:
-    """``pose``/``origin`` as ``(x, y, yaw_rad)``: ``[x y z a]``, legacy ``[x y a]`` or ``[x y]``."""
-    prop = model.props.get(key)
-    if prop is None:
-        return (0.0, 0.0, 0.0)
-    v = _vector(prop, key, (2, 3, 4))
-    yaw = v[3] if len(v) == 4 else (v[2] if len(v) == 3 else 0.0)
-    return (v[0] * units.length, v[1] * units.length, yaw * units.angle)
-
-
-def _compose(a: Pose, b: Pose) -> Pose:
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
-
-
-def _placed(
-    models: List[StageModel], units: _Units, parent_pose: Pose = (0.0, 0.0, 0.0),
-    owner: Optional[StageModel] = None, parent: Optional[StageModel] = None,
-) -> Iterator[Tuple[StageModel, Pose, Optional[StageModel], Optional[StageModel]]]:
-    """Every model with its global pose, its carrying position model and its parent."""
-    for model in models:
-        pose = _compose(parent_pose, _pose_of(model, "pose", units))
-        yield model, pose, owner, parent
-        child_owner = model if model.is_a("position") else owner
-        yield from _placed(model.children, units, pose, child_owner, model)
-
-
-def _is_floorplan(model: StageModel) -> bool:
-    return "bitmap" in model.props and not any(model.is_a(k) for k in ("position", "window", *_RANGE_KINDS))
-
-
-def _resolution(world_file: StageFile, units: _Units, resolution: Optional[float]) -> float:
+def _resolution(world_file: StageFile, units: Units, resolution: Optional[float]) -> float:
     if resolution is not None:
         try:
             res = float(resolution)
@@ -211,21 +191,21 @@ def _resolution(world_file: StageFile, units: _Units, resolution: Optional[float
     prop = world_file.settings.get("resolution")
     if prop is None:
         return DEFAULT_RESOLUTION
-    return _number(prop, "resolution", positive=True) * units.length
+    return number(prop, "resolution", positive=True) * units.length
 
 
-def _footprint(model: StageModel, pose: Pose, units: _Units) -> Tuple[Tuple[float, float, float, float], int]:
+def _footprint(model: StageModel, pose: Pose, units: Units) -> Tuple[Tuple[float, float, float, float], int]:
     """``((x0, y0, width, height), quarter_turns)`` of a floorplan in the world."""
     size_prop = model.props.get("size")
     label = f"{model.type} '{model.name}'" if model.name else model.type
     if size_prop is None:
         raise WorldError(f"{label} has a bitmap but no size", model.path, model.line)
-    size = _vector(size_prop, "size", (2, 3))
+    size = vector(size_prop, "size", (2, 3))
     sx, sy = size[0] * units.length, size[1] * units.length
     if not (sx > 0 and sy > 0):
-        raise WorldError(f"size: expected positive x and y, got {_show(size_prop.value)}", size_prop.path,
+        raise WorldError(f"size: expected positive x and y, got {show(size_prop.value)}", size_prop.path,
                          size_prop.line)
-    cx, cy, yaw = _compose(pose, _pose_of(model, "origin", units))
+    cx, cy, yaw = compose(pose, pose_of(model, "origin", units))
     degrees = math.degrees(yaw)
     turns = round(degrees / 90.0)
     if abs(degrees - 90.0 * turns) > 1e-3:
@@ -238,20 +218,7 @@ def _footprint(model: StageModel, pose: Pose, units: _Units) -> Tuple[Tuple[floa
     return (cx - wx / 2.0, cy - wy / 2.0, wx, wy), turns
 
 
-def _bitmap_path(world_path: Path, prop: Property) -> Path:
-    """Stage resolves ``bitmap`` against the main world file; fall back to the file it is written in."""
-    if not isinstance(prop.value, str) or not prop.value:
-        raise WorldError(f"bitmap: expected a file name string, got {_show(prop.value)}", prop.path, prop.line)
-    name = Path(prop.value).expanduser()
-    if name.is_absolute():
-        return name
-    primary = world_path.parent / name
-    if not primary.is_file() and (prop.path.parent / name).is_file():
-        return prop.path.parent / name
-    return primary
-
-
-def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res: float, units: _Units,
+def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res: float, units: Units,
                resolution_at: Optional[Tuple[Path, int]]) -> core.GridMap:
     """The floorplans' grid; a grid too large is blamed on the resolution setting, else the largest floorplan."""
     placed = [(m, *_footprint(m, pose, units)) for m, pose in floorplans]
@@ -266,7 +233,7 @@ def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res:
     dark = np.zeros((rows, cols), dtype=bool)
     for model, (x0, y0, wx, wy), turns in placed:
         prop = model.props["bitmap"]
-        gray, opaque = _raster.read_image(_bitmap_path(world_path, prop), prop.path, prop.line)
+        gray, opaque = _raster.read_image(bitmap_path(world_path, prop), prop.path, prop.line)
         solid = (gray < DARK_BELOW) & opaque
         solid = np.flipud(np.rot90(solid, turns))  # row 0 = min y, column 0 = min x
         c0, c1, col_cov = _raster.axis_ranges(cols, x_lo, res, x0, wx, solid.shape[1])
@@ -276,7 +243,7 @@ def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res:
             continue
         rows_sl, cols_sl = slice(rs[0], rs[-1] + 1), slice(cs[0], cs[-1] + 1)
         block = _raster.block_any(solid, r0[rows_sl], r1[rows_sl], c0[cols_sl], c1[cols_sl])
-        if _truthy(model.get("boundary", 0)):
+        if truthy(model.get("boundary", 0)):
             block[0, :] = block[-1, :] = True
             block[:, 0] = block[:, -1] = True
         covered[rows_sl, cols_sl] = True
@@ -286,12 +253,8 @@ def _rasterise(world_path: Path, floorplans: List[Tuple[StageModel, Pose]], res:
     return core.GridMap(data, res, (x_lo, y_lo))
 
 
-def _truthy(value: Optional[Value]) -> bool:
-    return isinstance(value, (int, float)) and value != 0
-
-
 def _ranger_entries(
-    model: StageModel, owner: Optional[StageModel], parent: Optional[StageModel], units: _Units
+    model: StageModel, owner: Optional[StageModel], parent: Optional[StageModel], units: Units
 ) -> List[Dict[str, Any]]:
     """Entries for a ranger/laser/sensor block; a ranger's sensors report under the ranger."""
     if model.kind not in _RANGE_KINDS:
@@ -312,21 +275,21 @@ def _ranger_entries(
     return entries
 
 
-def _range_fields(model: StageModel, units: _Units) -> Dict[str, Any]:
+def _range_fields(model: StageModel, units: Units) -> Dict[str, Any]:
     out: Dict[str, Any] = {}
     if "fov" in model.props:
-        out["fov"] = _number(model.props["fov"], "fov", positive=True) * units.to_degrees
+        out["fov"] = number(model.props["fov"], "fov", positive=True) * units.to_degrees
     if "samples" in model.props:
-        samples = _number(model.props["samples"], "samples", positive=True)
+        samples = number(model.props["samples"], "samples", positive=True)
         if samples != int(samples):
             prop = model.props["samples"]
-            raise WorldError(f"samples: expected a whole number, got {_show(prop.value)}", prop.path, prop.line)
+            raise WorldError(f"samples: expected a whole number, got {show(prop.value)}", prop.path, prop.line)
         out["samples"] = int(samples)
     if "range" in model.props:
-        lo, hi = _vector(model.props["range"], "range", (2,))
+        lo, hi = vector(model.props["range"], "range", (2,))
         out["range"] = (lo * units.length, hi * units.length)
     elif "range_max" in model.props:
-        hi = _number(model.props["range_max"], "range_max", positive=True)
-        lo = _number(model.props["range_min"], "range_min") if "range_min" in model.props else 0.0
+        hi = number(model.props["range_max"], "range_max", positive=True)
+        lo = number(model.props["range_min"], "range_min") if "range_min" in model.props else 0.0
         out["range"] = (lo * units.length, hi * units.length)
     return out
