@@ -151,17 +151,17 @@ def fill_polygon(mask: np.ndarray, origin: Tuple[float, float], resolution: floa
         return
     cx = np.arange(c_lo, c_hi, dtype=np.float64)[None, :]
     cy = np.arange(r_lo, r_hi, dtype=np.float64)[:, None]
-    inside = np.zeros((r_hi - r_lo, c_hi - c_lo), dtype=bool)
+    inside = np.zeros((r_hi - r_lo, c_hi - c_lo), dtype=bool)  # even-odd parity of the cell centres
+    touched = np.zeros_like(inside)  # cells an edge passes through
     eps_cells = eps / resolution
+    mx, my = cx + 0.5, cy + 0.5  # cell centres in cell units
     for (ax, ay), (bx, by) in zip(grid_pts, np.roll(grid_pts, -1, axis=0)):
-        # centre of cell (i, j) is (j + 0.5, i + 0.5) in cell units: even-odd crossing
-        mx, my = cx + 0.5, cy + 0.5
         if ay != by:
             crosses = (ay > my) != (by > my)
             x_at = ax + (my - ay) * (bx - ax) / (by - ay)
             inside ^= crosses & (mx < x_at)
-        inside |= _edge_through_cells(ax, ay, bx, by, cx, cy, eps_cells)
-    mask[r_lo:r_hi, c_lo:c_hi] |= inside
+        touched |= _edge_through_cells(ax, ay, bx, by, cx, cy, eps_cells)
+    mask[r_lo:r_hi, c_lo:c_hi] |= inside | touched
 
 
 def _edge_through_cells(ax: float, ay: float, bx: float, by: float, cx: np.ndarray, cy: np.ndarray,

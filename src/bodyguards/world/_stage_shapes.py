@@ -7,7 +7,7 @@ Follows Stage 4's geometry:
   parent's ``size`` z, plus the child's own pose z.
 * A model's shape is its ``block``\\ s, the dark pixels of its ``bitmap`` (one
   rectangle per run of pixels, z ``[0 1]``), or else Stage's default unit square. With
-  ``boundary 1`` a wall of zero width runs round the shape's bounding box.
+  ``boundary 1`` a thin wall runs just inside the shape's bounding box.
 * The shape's x-y bounding box is scaled and centred to fit ``size`` (default
   ``[0.1 0.1 0.1]``, as in Stage); z is scaled by ``size`` z over the highest block
   top. ``origin`` then shifts and turns the fitted shape within the model's pose.
@@ -40,6 +40,7 @@ from bodyguards.world.errors import WorldError
 DEFAULT_SIZE = (0.1, 0.1, 0.1)  # Stage's default model size [m]
 DEFAULT_BLOCK_Z = (0.0, 1.0)  # Stage's default block z [lo hi]
 DARK_BELOW = 128  # bitmap pixels darker than this are solid (Stage's threshold)
+BOUNDARY_WIDTH = 0.001  # of the shape's extent: boundary walls are thin, but inside it
 NOT_BODIES = ("window", "block", "sensor")  # built-ins that are no body of their own
 
 
@@ -67,7 +68,7 @@ class Solid:
     """One prism of a model's body in the world frame.
 
     Attributes:
-        polygon: ``(n, 2)`` corners [m]; may have no area (a boundary wall).
+        polygon: ``(n, 2)`` corners [m].
         z: ``(bottom, top)`` above the floor [m].
         model: the model it belongs to.
     """
@@ -129,9 +130,7 @@ def solids(item: Placed, units: Units, world_path: Path) -> List[Solid]:
     lo, hi = points.min(axis=0), points.max(axis=0)
     z_top = max(s[1][1] for s in shapes)
     if truthy(model.get("boundary", 0)):
-        corners = [(lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1])]
-        for a, b in zip(corners, corners[1:] + corners[:1]):
-            shapes.append((np.array([a, b, b, a], dtype=float), (0.0, z_top)))
+        shapes += _boundary(lo, hi, z_top)
     size = size_of(model, units)
     extent = hi - lo
     scale = np.array([size[i] / extent[i] if extent[i] > 0 else 1.0 for i in (0, 1)])
@@ -146,6 +145,15 @@ def solids(item: Placed, units: Units, world_path: Path) -> List[Solid]:
         world = local @ rotation.T + np.array(frame[:2])
         out.append(Solid(world, (base + z0 * z_scale, base + z1 * z_scale), model))
     return out
+
+
+def _boundary(lo: np.ndarray, hi: np.ndarray, z_top: float) -> List[Tuple[np.ndarray, Tuple[float, float]]]:
+    """Four thin walls just inside the bounding box ``lo``..``hi`` (Stage's ``boundary 1``)."""
+    t = BOUNDARY_WIDTH * (hi - lo)
+    walls = [(lo[0], lo[1], hi[0], lo[1] + t[1]), (lo[0], hi[1] - t[1], hi[0], hi[1]),
+             (lo[0], lo[1], lo[0] + t[0], hi[1]), (hi[0] - t[0], lo[1], hi[0], hi[1])]
+    return [(np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float), (0.0, z_top))
+            for x0, y0, x1, y1 in walls]
 
 
 def _block_shape(block: StageModel, units: Units) -> Tuple[np.ndarray, Tuple[float, float]]:

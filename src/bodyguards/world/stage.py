@@ -7,10 +7,12 @@ ignored on purpose, is the table in :mod:`~bodyguards.world.stage_vocabulary`.
 
 :func:`load_stage_world` then builds the ground truth:
 
-* Floorplans (top-level models with a ``bitmap``) set the grid's extent: each image is
-  scaled to the model's ``size`` and centred on its ``pose`` (plus its ``origin``), its
-  top row at the model's max y, dark pixels (< 128) solid, ``boundary 1`` a wall on its
-  rim. Only yaws that are multiples of 90 degrees are supported for floorplans.
+* Floorplans set the grid's extent: the top-level models with a ``bitmap`` that are a
+  ``floorplan`` or ``map`` (the names of Stage's ``map.inc``, now and in Stage 3), or
+  every top-level bitmap model when none is. Each image is scaled to the model's
+  ``size`` and centred on its ``pose`` (plus its ``origin``), its top row at the
+  model's max y, dark pixels (< 128) solid, ``boundary 1`` a wall on its rim. Only
+  yaws that are multiples of 90 degrees are supported for floorplans.
 * Every other model that is an obstacle (``obstacle_return`` 1, Stage's default; not a
   ``position`` model or part of one) is rasterised at its pose from its ``block``
   polygons, its ``bitmap`` or its ``size`` box, as :mod:`._stage_shapes` describes,
@@ -56,6 +58,7 @@ BUILTIN_TYPES = frozenset(MODEL_TYPES)
 DEFAULT_RESOLUTION = 0.05
 DEFAULT_ROBOT_HEIGHT = 0.5  # [m] when the world has no position model to measure
 _RANGE_KINDS = ("ranger", "laser", "sensor")
+FLOORPLAN_TYPES = ("floorplan", "map")  # map.inc's name for them, and Stage 3's
 
 
 @dataclass(frozen=True)
@@ -136,14 +139,15 @@ def load_stage_world(path: PathLike, resolution: Optional[float] = None,
     for item in items:
         if item.model.kind == "block" and item.parent is None:
             raise WorldError("block: only allowed inside a model", item.model.path, item.model.line)
-    floorplans = [(p.model, p.pose) for p in items if _is_floorplan(p)]
+    named = any(_is_floorplan(p, named=True) for p in items)
+    floorplans = [(p.model, p.pose) for p in items if _is_floorplan(p, named)]
     if not floorplans:
         raise WorldError("no floorplan model with a bitmap: nothing to rasterise", world_file.path, 1)
     setting = world_file.settings.get("resolution") if resolution is None else None
     grid = _rasterise(world_file.path, floorplans, res, units,
                       (setting.path, setting.line) if setting is not None else None)
     height = robot_height if robot_height is not None else _robot_height(items, units)
-    obstacles = [p for p in items if is_obstacle(p) and not _is_floorplan(p)]
+    obstacles = [p for p in items if is_obstacle(p) and not _is_floorplan(p, named)]
     blocking = [s for p in obstacles for s in solids(p, units, world_file.path) if s.z[1] > 0 and s.z[0] < height]
     grid = _with_solids(grid, blocking)
     robots = [p for p in items if p.model.is_a("position") and "pose" in p.model.props]
@@ -172,9 +176,11 @@ def _with_solids(grid: core.GridMap, blocking: List[Solid]) -> core.GridMap:
     return core.GridMap(data, grid.resolution, grid.origin)
 
 
-def _is_floorplan(item: Placed) -> bool:
-    """A top-level bitmap model that is no robot, sensor or window: it sets the map's extent."""
+def _is_floorplan(item: Placed, named: bool) -> bool:
+    """A top-level bitmap model that is no robot, sensor or window, and (when ``named``) a floorplan or map."""
     model = item.model
+    if named and not any(model.is_a(k) for k in FLOORPLAN_TYPES):
+        return False
     return (item.parent is None and "bitmap" in model.props
             and not any(model.is_a(k) for k in ("position", "window", "block", *_RANGE_KINDS)))
 
