@@ -78,8 +78,10 @@ def build_parser() -> argparse.ArgumentParser:
     faults.add_argument("--range-noise", type=options.metres, default=None, metavar="M",
                         help="each scan's sensing range is off by up to M [m]")
 
-    check = commands.add_parser("check", help="load and validate a mission; print what it holds")
-    check.add_argument("mission", help="mission YAML file")
+    check = commands.add_parser("check", help="load and validate a mission or a Stage world; print what it holds")
+    check.add_argument("mission", help="mission YAML file, or a Stage .world file")
+    check.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
+                       help="write the ground truth as a PNG (default: <file stem>_truth.png here)")
     return parser
 
 

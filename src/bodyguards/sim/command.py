@@ -69,13 +69,49 @@ def mission_faults(mission, args):
 
 
 def check_main(args) -> int:
-    """Loads and validates a mission; prints what it holds."""
+    """Loads and validates a mission or a bare Stage world; prints what it holds, plots it on ``--plot``."""
     from bodyguards.world.mission import mission_summary
 
+    if Path(args.mission).suffix.lower() == ".world":
+        return _check_world(args)
     mission = _load(args.mission)
     if mission is None:
         return 1
     print(mission_summary(mission))
+    plot = getattr(args, "plot", None)
+    if plot is not None:
+        from bodyguards.viz.world_figure import truth_figure
+
+        robots = [(f"robot {i}", pose) for i, pose in enumerate(mission.start_poses)]
+        written = truth_figure(mission.truth, _plot_path(plot, mission.path), f"mission {mission.name}", robots,
+                               {"start": mission.start, "goal": mission.goal})
+        print(f"wrote {written}")
+    return 0
+
+
+def _plot_path(plot: str, source: Path) -> Path:
+    return Path(plot) if plot else Path(f"{source.stem}_truth.png")
+
+
+def _check_world(args) -> int:
+    """``bodyguards check WORLD.world [--plot [PNG]]``."""
+    from bodyguards.world.errors import WorldError
+    from bodyguards.world.stage import load_stage_world
+    from bodyguards.world.stage_summary import world_summary
+
+    try:
+        world = load_stage_world(args.mission)
+    except (WorldError, OSError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 1
+    print(world_summary(world))
+    plot = getattr(args, "plot", None)
+    if plot is not None:
+        from bodyguards.viz.world_figure import truth_figure
+
+        robots = [(r["name"], r["pose"]) for r in world.robots]
+        written = truth_figure(world.grid, _plot_path(plot, world.path), f"{world.path.name}: ground truth", robots)
+        print(f"wrote {written}")
     return 0
 
 

@@ -33,14 +33,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, Tuple
 
-import numpy as np
-
 from bodyguards import core
 from bodyguards.world import _yaml
 from bodyguards.world.errors import GridSizeError, PathLike, WorldError
 from bodyguards.world.faults import FAULT_KEYS, FaultSpec, RobotFailure
 from bodyguards.world.map_server import load_map_yaml
 from bodyguards.world.stage import load_stage_world
+from bodyguards.world.stage_summary import grid_lines
 
 __all__ = ["AdversarySpec", "Mission", "load_mission", "mission_summary"]
 
@@ -312,15 +311,10 @@ def _check_free(check: _Checker, grid: core.GridMap, key: _yaml.KeyPath, point: 
 
 def mission_summary(mission: Mission) -> str:
     """A few lines describing ``mission``: name, grid, free area, start, goal, adversaries."""
-    grid = mission.truth
-    free_area = float(np.count_nonzero(grid.known_free())) * grid.resolution**2
     lines = [
         f"mission {mission.name} ({mission.path})",
         f"world: {mission.world_path}",
-        f"grid: {grid.width} x {grid.height} cells at {grid.resolution:g} m "
-        f"= {grid.width * grid.resolution:.1f} x {grid.height * grid.resolution:.1f} m, "
-        f"origin ({grid.origin[0]:g}, {grid.origin[1]:g})",
-        f"free area: {free_area:.1f} m2",
+        *grid_lines(mission.truth),
         f"start: ({mission.start[0]:g}, {mission.start[1]:g}) m",
         f"goal: ({mission.goal[0]:g}, {mission.goal[1]:g}) m",
         f"robots: {mission.robots}, comm range {mission.comm_range:g} m, sensor range {mission.sensor_range:g} m",
