@@ -32,6 +32,16 @@ STAGE_VOCABULARY = [
     'floorplan( bitmap "room.pgm" size [ 2 1 0.5 ] pose [ 0 0 0 90 ] )',
     'define bot position ( size [ 0.5 0.5 0.5 ] ranger( sensor( range [ 0 5 ] fov 180 samples 90 ) ) )',
     "bot( pose [ 0.2 0.1 0 0 ] )", 'include "types.inc"', "resolution 0.1",
+    # obstacle models: blocks, heights, zones, nesting, bitmaps on models
+    "block", "points", "point[0]", "point[1]", "point[2]", "z", "obstacle_return", "stack_children", "3", "1e300",
+    "zone", "puck", "[ 0 0 ]", "[ 1 0 ]", "[ 0.5 2 ]",
+    "model( pose [ 1 0.5 0 30 ] size [ 0.5 0.5 0.5 ] block( points 3 point[0] [ 0 0 ] point[1] [ 1 0 ] "
+    "point[2] [ 0 1 ] z [ 0 1 ] ) )",
+    "block( points 2 point[0] [ 0 0 ] point[1] [ 1 1 ] z [ 0.5 2 ] )",
+    "define zone model ( size [ 1 1 0.01 ] obstacle_return 0 )", "zone( pose [ 1 1 0 0 ] )",
+    "define puck model ( size [ 0.1 0.1 0.1 ] )", "puck( pose [ 3 1 0 0 ] )",
+    'model( pose [ 2 1 0.5 45 ] size [ 1 1 1 ] stack_children 0 model( bitmap "room.pgm" size [ 1 0.5 0.2 ] ) )',
+    "model( boundary 1 origin [ 0.1 0 0 90 ] size [ 2 1 0.3 ] )",
 ]
 SEPARATORS = st.sampled_from([" ", " ", "\n", "\t", "", "\r\n"])
 

@@ -143,10 +143,9 @@ def fill_polygon(mask: np.ndarray, origin: Tuple[float, float], resolution: floa
     rows, cols = mask.shape
     eps = 1e-7 * resolution
     grid_pts = (pts - np.asarray(origin, dtype=np.float64)) / resolution  # in cells
-    c_lo, r_lo = np.floor(grid_pts.min(axis=0)).astype(np.int64)
-    c_hi, r_hi = np.ceil(grid_pts.max(axis=0)).astype(np.int64)
-    c_lo, r_lo = max(c_lo, 0), max(r_lo, 0)
-    c_hi, r_hi = min(c_hi, cols), min(r_hi, rows)
+    limits = np.array([cols, rows], dtype=np.float64)
+    c_lo, r_lo = np.clip(np.floor(grid_pts.min(axis=0)), 0, limits).astype(np.int64)
+    c_hi, r_hi = np.clip(np.ceil(grid_pts.max(axis=0)), 0, limits).astype(np.int64)
     if c_lo >= c_hi or r_lo >= r_hi:
         return
     cx = np.arange(c_lo, c_hi, dtype=np.float64)[None, :]

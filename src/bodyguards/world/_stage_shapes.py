@@ -223,6 +223,7 @@ def bitmap_path(world_path: Path, prop: Property) -> Path:
 
 
 def robot_height(items: List[Placed], units: Units, default: float) -> float:
-    """The top of the tallest ``position`` model [m], or ``default`` without one."""
-    tops = [p.base + size_of(p.model, units)[2] for p in items if p.model.is_a("position")]
+    """The top of the tallest robot (a ``position`` model and the models it carries) [m], or ``default``."""
+    tops = [p.base + size_of(p.model, units)[2] for p in items
+            if p.model.is_a("position") or (p.owner is not None and p.model.kind not in NOT_BODIES)]
     return max(tops) if tops else default

@@ -120,7 +120,8 @@ def load_stage_world(path: PathLike, resolution: Optional[float] = None,
         resolution: grid cell size [m]; default the world's top-level ``resolution``,
             else 0.05.
         robot_height: solids whose bottom is at or above this height [m] do not
-            block; default the top of the world's tallest ``position`` model, else
+            block; default the top of the world's tallest robot (a ``position``
+            model and the models it carries, stacked), else
             :data:`DEFAULT_ROBOT_HEIGHT`.
 
     Returns:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
@@ -35,6 +35,17 @@ def _sensor(entry: Dict[str, Any]) -> str:
     return ", ".join(parts)
 
 
+def _runs(items: List[str]) -> List[Tuple[str, int]]:
+    """Consecutive equal items as ``(item, count)``."""
+    runs: List[Tuple[str, int]] = []
+    for item in items:
+        if runs and runs[-1][0] == item:
+            runs[-1] = (item, runs[-1][1] + 1)
+        else:
+            runs.append((item, 1))
+    return runs
+
+
 def world_summary(world: StageWorld) -> str:
     """Grid, free area, obstacle models, robots with their sensors, and Stage's unused-property warnings.
 
@@ -57,8 +68,9 @@ def world_summary(world: StageWorld) -> str:
         sx, sy, sz = robot["size"]
         lines.append(f"  - {robot['name']} ({robot['type']}) at ({x:g}, {y:g}) m, {math.degrees(yaw):g} deg, "
                      f"size {sx:g} x {sy:g} x {sz:g} m")
-        sensors = [r for r in world.rangers if r.get("owner") == robot["name"]]
-        lines += [f"      sensor: {_sensor(r)}" for r in sensors] or ["      sensor: none"]
+        sensors = [_sensor(r) for r in world.rangers if r.get("owner") == robot["name"]]
+        lines += [f"      sensor: {text}" + (f" (x{n})" if n > 1 else "") for text, n in _runs(sensors)]
+        lines += [] if sensors else ["      sensor: none"]
     loose = [r for r in world.rangers if r.get("owner") is None]
     lines += [f"  sensor on no robot: {_sensor(r)}" for r in loose]
     for name, prop in unknown_properties(parse_world(world.path)):
