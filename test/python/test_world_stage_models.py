@@ -167,6 +167,34 @@ def test_a_bitmap_on_a_model_is_fitted_by_its_dark_pixels(tmp_path):
     ]
 
 
+def test_a_bitmap_or_blocks_without_solid_leave_no_body(tmp_path):
+    assert cv2.imwrite(str(tmp_path / "blank.png"), np.full((4, 4), 255, dtype=np.uint8))
+    body = ('model( name "plain" pose [ 2 2 0 0 ] size [ 1 1 0.5 ] )\n'
+            'model( name "blank" bitmap "blank.png" pose [ 6 6 0 0 ] size [ 1 1 0.5 ] )\n'
+            'model( name "empty" pose [ 6 2 0 0 ] size [ 1 1 0.5 ] block( points 0 ) )')
+    grid = load_stage_world(room(tmp_path, body), RES).grid
+    assert occupied_count(grid) == 4  # only the plain model's default square
+
+
+def test_an_older_map_floorplan_with_furniture_bitmaps(tmp_path):
+    """Stage 3's ``map`` define is a floorplan; a bitmap model beside it is furniture, not more map."""
+    img = np.full((16, 24), 255, dtype=np.uint8)
+    img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = 0
+    assert cv2.imwrite(str(tmp_path / "hall.png"), img)
+    assert cv2.imwrite(str(tmp_path / "sofa.png"), np.zeros((2, 4), dtype=np.uint8))
+    path = tmp_path / "old.world"
+    path.write_text(
+        'define map model ( color "black" boundary 1 gui_nose 1 gui_movemask 0 laser_return 1 )\n'
+        'map( bitmap "hall.png" size [ 12 8 ] pose [ 6 4 90 ] name "hall" )\n'  # Stage 3: [x y a]
+        'model( bitmap "sofa.png" size [ 2 1 0.6 ] pose [ 3 4 0 0 ] )\n')
+    world = load_stage_world(path, RES)
+    grid = world.grid
+    assert grid.shape == (24, 16) and grid.origin == pytest.approx((2.0, -2.0))  # the hall, turned
+    # the hall's rim wall at x in [2, 2.5], the 2 x 1 m sofa over [2, 4] x [3.5, 4.5]
+    assert picture(grid, 2.0, 3.0, 4.5, 5.0) == ["#....", "####.", "####.", "#...."]
+    assert [m.name or m.type for m in world.obstacles] == ["model"]
+
+
 def test_boundary_on_a_model_adds_a_wall_round_its_shape(tmp_path):
     body = ("model( pose [ 4 4 0 0 ] size [ 2 2 0.5 ] boundary 1\n"
             "  block( points 3 point[0] [ 0 0 ] point[1] [ 0.1 0 ] point[2] [ 0 0.1 ] )\n"

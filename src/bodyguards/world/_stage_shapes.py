@@ -120,9 +120,12 @@ def is_obstacle(item: Placed) -> bool:
 def solids(item: Placed, units: Units, world_path: Path) -> List[Solid]:
     """The prisms of ``item``'s body, fitted to its size and placed in the world."""
     model = item.model
+    blocks = [child for child in model.children if child.kind == "block"]
     shapes = _bitmap_shapes(model, world_path) if "bitmap" in model.props else []
-    shapes += [_block_shape(child, units) for child in model.children if child.kind == "block"]
+    shapes += [_block_shape(child, units) for child in blocks]
     shapes = [s for s in shapes if len(s[0])]
+    if not shapes and (blocks or "bitmap" in model.props):
+        return []  # a shape was given and it is empty: Stage drops the default square all the same
     if not shapes:
         square = np.array([[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]])
         shapes = [(square, DEFAULT_BLOCK_Z)]
