@@ -119,6 +119,9 @@ def test_models_above_the_robots_or_below_the_floor_do_not_block(tmp_path):
     tall = load_stage_world(room(tmp_path, body), RES, robot_height=0.6).grid
     assert occupied_count(tall) == 1 + 4  # the shelf now blocks too
     assert picture(tall, 2.0, 2.0, 4.0, 4.0) == ["....", ".##.", ".##.", "...."]
+    for bad in (0, -1, float("nan"), "tall"):
+        with pytest.raises(WorldError, match=r"^w\.world: robot_height: expected a positive number"):
+            load_stage_world(room(tmp_path, body), RES, robot_height=bad)
 
 
 def test_stacked_children_sit_on_their_parent(tmp_path):

@@ -131,7 +131,8 @@ def load_stage_world(path: PathLike, resolution: Optional[float] = None,
     Raises:
         WorldError: at ``file:line`` for parse errors, malformed properties or blocks,
             missing or unreadable bitmaps, non-axis-aligned floorplans, a ``block``
-            outside a model, or a world without a floorplan bitmap.
+            outside a model, or a world without a floorplan bitmap; naming the file for
+            a ``resolution`` or ``robot_height`` argument that is not a positive number.
     """
     world_file = parse_world(path)
     units = Units(world_file)
@@ -147,7 +148,7 @@ def load_stage_world(path: PathLike, resolution: Optional[float] = None,
     setting = world_file.settings.get("resolution") if resolution is None else None
     grid = _rasterise(world_file.path, floorplans, res, units,
                       (setting.path, setting.line) if setting is not None else None)
-    height = robot_height if robot_height is not None else _robot_height(items, units)
+    height = _robot_height(items, units) if robot_height is None else _given_height(world_file, robot_height)
     obstacles = [p for p in items if is_obstacle(p) and not _is_floorplan(p, named)]
     blocking = [s for p in obstacles for s in solids(p, units, world_file.path) if s.z[1] > 0 and s.z[0] < height]
     grid = _with_solids(grid, blocking)
@@ -163,6 +164,16 @@ def load_stage_world(path: PathLike, resolution: Optional[float] = None,
 
 def _robot_height(items: List[Placed], units: Units) -> float:
     return robot_height(items, units, DEFAULT_ROBOT_HEIGHT)
+
+
+def _given_height(world_file: StageFile, value: float) -> float:
+    try:
+        height = float(value)
+    except (TypeError, ValueError):
+        height = math.nan
+    if not (math.isfinite(height) and height > 0):
+        raise WorldError(f"robot_height: expected a positive number [m], got {value!r}", world_file.path)
+    return height
 
 
 def _with_solids(grid: core.GridMap, blocking: List[Solid]) -> core.GridMap:
