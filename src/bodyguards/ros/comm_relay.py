@@ -343,7 +343,7 @@ class CommRelay:
                     if pa is not None:
                         msg.position = convert.point_msg(pa)
                     self.pub_events.publish(msg)
-        self.pub_markers.publish(markers.array([markers.links(segments, self.p.world_frame, t)], self.p.world_frame))
+        self.pub_markers.publish(markers.link_markers(segments, self.p.world_frame, t))
 
     def close(self) -> None:
         """Closes the log and reports the counts."""

@@ -169,16 +169,7 @@ class OperatorNode:
             self.pub_goal.publish(goal)
 
     def _markers(self, t: float) -> MarkerArray:
-        view = self.runtime.view
-        frame = self.p.map_frame
-        out = markers.risk_discs(view.knowledge.adversary_list(), frame, t)
-        out.append(markers.points("goal", [view.params.goal], frame, t, (1.0, 0.85, 0.0, 1.0), size=0.6))
-        if view.plan.target is not None:
-            out.append(markers.points("temporary_goal", [view.plan.target], frame, t, markers.GREEN, size=0.5))
-        out.append(markers.line("safe_path", [view.position, *view.plan.waypoints], frame, t, markers.GREEN,
-                                width=0.12))
-        out.append(markers.label("mode", f"operator: {view.plan.mode}", view.position, frame, t))
-        return markers.array(out, frame)
+        return markers.operator_markers(self.runtime.view, self.p.map_frame, t)
 
 
 def main() -> int:

@@ -268,20 +268,7 @@ class RobotNode:
             self.pub_markers.publish(self._markers(t))
 
     def _markers(self, t: float) -> MarkerArray:
-        view = self.runtime.view
-        frame = self.p.map_frame
-        color = markers.MODE_COLORS.get(view.plan.mode, markers.GREY)
-        out = [markers.label("mode", f"{self.p.name}: {view.plan.mode}", view.position, frame, t, color)]
-        out.append(markers.line("plan", [view.position, *view.plan.waypoints], frame, t, color))
-        if view.plan.target is not None:
-            ns = {"return": "return_point", "ring": "meeting_point", "wait": "meeting_point"}.get(
-                view.plan.mode, "target")
-            out.append(markers.points(ns, [view.plan.target], frame, t, color, size=0.5))
-        reps = [f.representative for f in core.frontiers(view.knowledge.risk_view(), min_cluster_size=3)]
-        if reps:
-            out.append(markers.points("frontiers", reps, frame, t, (0.2, 0.9, 0.9, 0.9), size=0.25))
-        out += markers.risk_discs(view.knowledge.adversary_list(), frame, t)
-        return markers.array(out, frame)
+        return markers.robot_markers(self.p.name, self.runtime.view, self.p.map_frame, t)
 
     def report(self) -> None:
         """Planning times at shutdown."""
