@@ -13,7 +13,7 @@
   <arg name="method" default="bodyguards"/>
   <arg name="relay" default="true" doc="run the operator's comm relay (hardware mode)"/>
   <arg name="quality_threshold" default="-75.0" doc="eq:com's c, in the radio's units (e.g. dBm)"/>
-  <arg name="rviz" default="false" doc="show config/bodyguards.rviz (needs rviz installed)"/>
+  <arg name="rviz" default="false" doc="show RViz, the view fitted to the start and the briefing's goal (rviz_launcher; needs rviz installed)"/>
 
   <rosparam command="load" file="$(arg mission)" ns="/mission"/>
   <group ns="operator">
@@ -30,5 +30,6 @@
       <rosparam param="receivers">[operator]</rosparam>
     </node>
   </group>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find bodyguards)/config/bodyguards.rviz"/>
+  <node if="$(arg rviz)" pkg="bodyguards" type="rviz_launcher" name="rviz"
+        args="--briefing $(arg mission) --fit $(arg x),$(arg y)"/>
 </launch>

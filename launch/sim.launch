@@ -15,7 +15,7 @@
   <arg name="seed" default="0" doc="jitters adversaries and (kinematic) robot starts, as bodyguards run --seed; stage: also the laser noise"/>
   <arg name="out" default="$(optenv PWD /tmp)/results" doc="directory for summary.json, relay_log.jsonl, mission.bag"/>
   <arg name="rate" default="1.0" doc="simulated seconds per wall-clock second"/>
-  <arg name="rviz" default="false" doc="start RViz with config/bodyguards.rviz (needs rviz installed)"/>
+  <arg name="rviz" default="false" doc="start RViz with the mission's layout (rviz_launcher: one group per robot, the view fitted to the world; needs rviz installed)"/>
   <arg name="bag" default="false" doc="record OUT/mission.bag with rosbag record"/>
   <arg name="exit" default="true" doc="shut the launch down when the mission ends"/>
   <arg name="grid_planner" default="false" doc="also run the grid planner nodelet on each robot's merged map"/>
@@ -110,5 +110,6 @@
 
   <node if="$(arg bag)" pkg="rosbag" type="record" name="record" output="log"
         args="-O $(arg out)/mission.bag -e '/clock|/tf|/tf_static|/mission/.*|/comm/.*|/operator/(map|safe_map|potential_risk_zones|temporary_goal|safe_path|pose|mode|markers)|/robot_[0-9]+/(map|merged_map|plan|plan_path|mode|markers|adversaries|odom)'"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find bodyguards)/config/bodyguards.rviz"/>
+  <node if="$(arg rviz)" pkg="bodyguards" type="rviz_launcher" name="rviz"
+        args="--mission $(arg mission) --worlds $(find bodyguards)/worlds --robots $(arg robots)"/>
 </launch>

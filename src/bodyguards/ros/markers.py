@@ -34,6 +34,7 @@ MODE_COLORS: Dict[str, Color] = {"explore": BLUE, "return": ORANGE, "ring": GREE
 TARGET_NAMESPACES: Dict[str, str] = {"return": "return_point", "ring": "meeting_point", "wait": "meeting_point"}
 FRONTIER_MIN_CLUSTER = 3  # [cells] smaller frontier clusters are not drawn
 BODY_DIAMETER = 0.7  # [m] the disc drawn at a robot or the operator
+LABEL_OFFSET = 0.8  # [m] labels sit this far north of their agent
 
 
 def _finite(p: core.Point) -> bool:
@@ -115,11 +116,11 @@ def line(ns: str, points_m: Sequence[core.Point], frame: str, t: float, color: C
 
 def label(ns: str, text: str, at: core.Point, frame: str, t: float, color: Color = WHITE,
           mid: int = 0) -> Optional[Marker]:
-    """Text above ``at`` [m]; None if the text is blank or ``at`` is not finite."""
+    """Text just north of ``at`` [m] (clear of the agent's disc); None if the text is blank or ``at`` is not finite."""
     if not text.strip() or not _finite(at):
         return None
     m = _marker(ns, mid, Marker.TEXT_VIEW_FACING, frame, t, color)
-    m.pose.position = point_msg(at)
+    m.pose.position = point_msg((at[0], at[1] + LABEL_OFFSET))
     m.pose.position.z = 1.0
     m.scale.z = 0.5
     m.text = text
