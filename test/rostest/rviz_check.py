@@ -28,11 +28,12 @@ from pathlib import Path
 
 import rospy
 import rostest
+from nav_msgs.msg import Path as PathMsg
+from visualization_msgs.msg import MarkerArray
+
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros.rviz_launcher import world_rect
 from bodyguards.viz.rviz_layout import RvizLayout, write_config
-from nav_msgs.msg import Path as PathMsg
-from visualization_msgs.msg import MarkerArray
 
 HERE = Path(__file__).resolve().parent
 WORLDS = HERE.parents[1] / "worlds"
