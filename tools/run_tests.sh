@@ -13,6 +13,15 @@ set +u
 source "$DEVEL/setup.bash"
 set -u
 export PATH="$VENV/bin:$PATH"
+# Artefacts kept after the run (the RViz check's screenshot).
+ARTEFACTS=$(cd "$DEVEL/.." && pwd)/test_results
+mkdir -p "$ARTEFACTS"
+export BODYGUARDS_ARTEFACTS=$ARTEFACTS
+
+have_rviz() {  # rviz, its Python bindings, Xvfb and ImageMagick's import: what rviz_*.test needs
+  command -v rviz >/dev/null && command -v Xvfb >/dev/null && command -v import >/dev/null \
+    && "$VENV/bin/python" -c "from rviz import bindings" 2>/dev/null
+}
 
 failed_suites=()
 passed=0
@@ -56,6 +65,10 @@ run_suite pytest "$VENV/bin/python" -m pytest -q -p no:cacheprovider "$ROOT/test
 # died before writing one counts as one failure.
 for t in "$ROOT"/test/rostest/*.test; do
   name=$(basename "$t" .test)
+  if [[ $name == rviz_* ]] && ! have_rviz; then
+    echo "=== rostest $name: skipped (needs rviz, python3-rviz, Xvfb and ImageMagick: tools/system_packages.sh)"
+    continue
+  fi
   out="$RESULTS/rostest_$name"
   mkdir -p "$out"
   failures_before=${#failed_suites[@]}
@@ -67,6 +80,7 @@ for t in "$ROOT"/test/rostest/*.test; do
 done
 
 echo
+for shot in "$ARTEFACTS"/*.png; do echo "artefact: $shot"; done
 if [[ ${#failed_suites[@]} -gt 0 ]]; then
   echo "failed suites: ${failed_suites[*]}"
   echo "tests: $passed passed, $failed failed"

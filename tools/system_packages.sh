@@ -2,24 +2,27 @@
 # Installs the system packages BodyGuards builds on, and only those that are missing.
 #   Debian 12: ROS 1 core from Debian's own ros-* / lib* / python3-* packages.
 #   Ubuntu 20.04: ROS Noetic from /opt/ros/noetic (ros-noetic-* packages).
+# Both: rviz (with its Python bindings), Xvfb and ImageMagick for the RViz check
+# (test/rostest/rviz_check.test: rviz under a virtual X server, a screenshot with `import`).
 set -euo pipefail
 
 COMMON=(cmake make g++ pkg-config python3-dev python3-venv libopencv-dev libeigen3-dev
-        pybind11-dev libgtest-dev)
+        pybind11-dev libgtest-dev xvfb imagemagick)
 
 if [[ -d /opt/ros/noetic ]]; then
   PACKAGES=("${COMMON[@]}" ros-noetic-ros-base ros-noetic-nav-msgs ros-noetic-geometry-msgs
             ros-noetic-visualization-msgs ros-noetic-nodelet ros-noetic-pluginlib
             ros-noetic-rostest ros-noetic-rosbag ros-noetic-message-generation ros-noetic-message-runtime
             ros-noetic-ompl ros-noetic-actionlib ros-noetic-move-base-msgs ros-noetic-tf2-ros
-            ros-noetic-tf2-msgs ros-noetic-diagnostic-msgs python3-catkin-lint)
+            ros-noetic-tf2-msgs ros-noetic-diagnostic-msgs python3-catkin-lint ros-noetic-rviz)
 else
   PACKAGES=("${COMMON[@]}" catkin ros-base-dev libroscpp-dev python3-rospy rosbash
             libnav-msgs-dev python3-nav-msgs libgeometry-msgs-dev python3-geometry-msgs
             libvisualization-msgs-dev python3-visualization-msgs libstd-msgs-dev
             libnodeletlib-dev pluginlib-dev python3-rostest python3-rosbag ros-message-generation
             ros-message-runtime libompl-dev catkin-lint python3-actionlib python3-move-base-msgs
-            python3-tf2-ros python3-tf2-msgs python3-sensor-msgs python3-diagnostic-msgs)
+            python3-tf2-ros python3-tf2-msgs python3-sensor-msgs python3-diagnostic-msgs
+            rviz python3-rviz)
 fi
 
 missing=()
