@@ -33,8 +33,10 @@ MODE_COLORS: Dict[str, Color] = {"explore": BLUE, "return": ORANGE, "ring": GREE
 #: Which namespace a robot's plan target is drawn in, by mode.
 TARGET_NAMESPACES: Dict[str, str] = {"return": "return_point", "ring": "meeting_point", "wait": "meeting_point"}
 FRONTIER_MIN_CLUSTER = 3  # [cells] smaller frontier clusters are not drawn
+FRONTIER_SIZE = 0.4  # [m] diameter of a frontier's dot
 BODY_DIAMETER = 0.7  # [m] the disc drawn at a robot or the operator
 LABEL_OFFSET = 0.8  # [m] labels sit this far north of their agent
+LABEL_HEIGHT = 0.7  # [m] height of a label's letters
 
 
 def _finite(p: core.Point) -> bool:
@@ -122,7 +124,7 @@ def label(ns: str, text: str, at: core.Point, frame: str, t: float, color: Color
     m = _marker(ns, mid, Marker.TEXT_VIEW_FACING, frame, t, color)
     m.pose.position = point_msg((at[0], at[1] + LABEL_OFFSET))
     m.pose.position.z = 1.0
-    m.scale.z = 0.5
+    m.scale.z = LABEL_HEIGHT
     m.text = text
     return m
 
@@ -166,7 +168,7 @@ def robot_markers(name: str, view: AgentView, frame: str, t: float) -> MarkerArr
     if plan.target is not None:
         out.append(points(TARGET_NAMESPACES.get(plan.mode, "target"), [plan.target], frame, t, color, size=0.5))
     reps = [f.representative for f in core.frontiers(view.knowledge.risk_view(), min_cluster_size=FRONTIER_MIN_CLUSTER)]
-    out.append(points("frontiers", reps, frame, t, CYAN, size=0.25))
+    out.append(points("frontiers", reps, frame, t, CYAN, size=FRONTIER_SIZE))
     out += risk_discs(view.knowledge.adversary_list(), frame, t)
     return array(out, frame)
 
