@@ -29,8 +29,7 @@ BASELINE_NAMES = ("tare", "poi", "fsmp", "etc", "ttc", "nprz")
 
 
 def _params(goal, robots: int = 1) -> MissionParams:
-    return MissionParams(goal=goal, robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
-                         detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=robots)
+    return MissionParams(goal=goal, operator_speed=0.5, detection_range=3.0, robots=robots)
 
 
 def _knowing(grid: core.GridMap) -> Knowledge:

@@ -15,8 +15,7 @@ from bodyguards.strategy.robot import estimate_operator
 from conftest import ascii_grid
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
-PARAMS = MissionParams(goal=(9.5, 0.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
-                       detection_range=3.0, comm_range=5.0, replan_period=2.0)
+PARAMS = MissionParams(goal=(9.5, 0.5), operator_speed=0.5, detection_range=3.0)
 
 
 def _robot_with_news(news):
@@ -41,8 +40,7 @@ def test_a_return_that_found_nobody_predicts_where_the_operator_went_once():
     from bodyguards.strategy.robot import BodyGuardsRobot
 
     corridor = ascii_grid(["........................"], resolution=0.5)  # 12 m, the goal at its end
-    params = MissionParams(goal=(11.75, 0.25), robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
-                           detection_range=3.0, comm_range=5.0, replan_period=2.0)
+    params = MissionParams(goal=(11.75, 0.25), operator_speed=0.5, detection_range=3.0)
     knowledge = Knowledge.unknown_like(corridor)
     knowledge.observe(corridor, np.ones(corridor.shape, bool), 0.0, np.ones(corridor.shape, bool))
     news = OperatorNews(time=10.0, position=(0.25, 0.25), plan=Plan((), "wait", (0.25, 0.25)))
@@ -65,8 +63,7 @@ def test_a_robot_that_gave_up_on_a_clusters_representative_tries_the_rest_of_the
     # The frontier: column 17 (x 8.75 m), y 0.25 .. 4.25 m; far from the operator (where the
     # robot is, without news), so the robot heads for representatives.
     world = ascii_grid(["..................??"] * 9, resolution=0.5)
-    params = MissionParams(goal=(9.75, 2.25), robot_speed=0.8, turn_rate=1.5, operator_speed=0.5, sensor_range=8.0,
-                           detection_range=3.0, comm_range=5.0, replan_period=2.0)
+    params = MissionParams(goal=(9.75, 2.25), operator_speed=0.5, detection_range=3.0)
     knowledge = Knowledge.unknown_like(world)
     knowledge.observe(world, world.data >= 0, 0.0, world.data >= 0)
     robot = AgentView("robot_0", 0, (0.25, 0.25), knowledge, params)
@@ -144,8 +141,7 @@ def test_robot_that_finds_the_short_corridor_blocked_returns_and_the_operator_go
     from bodyguards.sim.engine import SimConfig, Simulation
     from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 
-    params = MissionParams(goal=(13.5, 0.9), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3,
-                           sensor_range=8.0, detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=1)
+    params = MissionParams(goal=(13.5, 0.9), detection_range=3.0)
     adversary = core.Adversary((7.2, 0.9), 3.0)
     sim = Simulation(TWO_WAYS, (0.9, 0.9), [(0.9, 0.9)], [adversary], params, BodyGuardsStrategy(),
                      SimConfig(time_limit=1500))

@@ -11,8 +11,7 @@ from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews
 from bodyguards.strategy.operator_search import SEARCH, search_places, search_plan
 from conftest import ascii_grid
 
-PARAMS = MissionParams(goal=(9.5, 0.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                       detection_range=8.0, comm_range=5.0, replan_period=2.0, robots=1)
+PARAMS = MissionParams(goal=(9.5, 0.5))
 
 
 def robot_with_news() -> AgentView:

@@ -90,8 +90,7 @@ def _view(position, appointments, index=0, robots=2):
     from bodyguards.agent.knowledge import Knowledge
     from bodyguards.agent.strategy_api import AgentView, MissionParams
 
-    params = MissionParams(goal=(20.5, 1.5), robot_speed=1.0, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                           detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=robots)
+    params = MissionParams(goal=(20.5, 1.5), robot_speed=1.0, detection_range=3.0, robots=robots)
     knowledge = Knowledge.unknown_like(HALL)
     knowledge.grid.data[:] = HALL.data
     return AgentView(f"robot_{index}", index, position, knowledge, params, appointments=dict(appointments))

@@ -30,8 +30,7 @@ from conftest import ascii_grid
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 ROWS = ["..........", "..........", "....##....", "..........", ".........."]
-PARAMS = MissionParams(goal=(9.5, 4.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                       detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=1)
+PARAMS = MissionParams(goal=(9.5, 4.5), detection_range=3.0)
 
 
 def robot(frame: str = "robot_0/map") -> AgentRuntime:

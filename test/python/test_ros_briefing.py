@@ -11,8 +11,7 @@ from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
-PARAMS = MissionParams(goal=(14.5, 10.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                       detection_range=3.0, comm_range=math.inf, replan_period=2.0, robots=3)
+PARAMS = MissionParams(goal=(14.5, 10.5), detection_range=3.0, comm_range=math.inf, robots=3)
 
 
 def test_the_briefing_round_trips_through_plain_values():
@@ -27,11 +26,26 @@ def test_the_briefing_round_trips_through_plain_values():
     ("sensor_range", "far", "sensor_range"),
     ("robots", 0, "robots"),
     ("replan_period", float("inf"), "replan_period"),
+    ("robot_sped", 1.0, "robot_sped: unknown key"),
+    ("turn_rate", True, "turn_rate"),
 ])
 def test_bad_values_are_named(key, value, message):
     values = {**briefing.to_dict(PARAMS), key: value}
     with pytest.raises(ValueError, match=message):
         briefing.from_dict(values)
+
+
+def test_values_left_out_take_the_mission_defaults():
+    assert briefing.from_dict({"goal": [1.0, 2.0]}) == MissionParams(goal=(1.0, 2.0))
+    with pytest.raises(ValueError, match="goal: missing"):
+        briefing.from_dict({"robots": 2})
+
+
+@pytest.mark.parametrize("field, value", [("robot_speed", -1.0), ("comm_range", 0.0), ("operator_speed", math.nan),
+                                          ("sensor_range", math.inf), ("robots", 1.5), ("goal", (math.nan, 0.0))])
+def test_mission_params_check_themselves(field, value):
+    with pytest.raises(ValueError, match=field):
+        MissionParams(**{"goal": (0.0, 0.0), field: value})
 
 
 def test_missions_resolve_by_name_or_path(tmp_path):

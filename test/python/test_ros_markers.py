@@ -18,13 +18,13 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from bodyguards import core
+from bodyguards.agent.strategy_api import MissionParams, Plan
 from bodyguards.graph.agent import AgentRuntime
 from bodyguards.ros import marker_rules, markers
-from bodyguards.sim.command import METHODS
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.runner import build_simulation
-from bodyguards.sim.strategy_api import MissionParams, Plan
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
+from bodyguards.strategy.registry import METHODS
 from bodyguards.world.faults import FaultSpec, RobotFailure
 from bodyguards.world.mission import load_mission
 from conftest import ascii_grid
@@ -32,8 +32,7 @@ from conftest import ascii_grid
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 ROWS = ("..........", "..........", "....##....", "..........", "..........")
 WALLED = ("##########", "#........#", "#........#", "#........#", "##########")
-PARAMS = MissionParams(goal=(9.5, 4.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                       detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=1)
+PARAMS = MissionParams(goal=(9.5, 4.5), detection_range=3.0)
 
 
 def _robot(known_columns: int = 6, params: MissionParams = PARAMS, rows: tuple = ROWS) -> AgentRuntime:

@@ -21,8 +21,7 @@ from bodyguards.graph.packets import (
 )
 from conftest import ascii_grid
 
-PARAMS = MissionParams(goal=(5.5, 1.5), robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                       detection_range=3.0, comm_range=5.0, replan_period=2.0, robots=2)
+PARAMS = MissionParams(goal=(5.5, 1.5), detection_range=3.0, robots=2)
 ROWS = ["......", ".##...", "......"]
 
 

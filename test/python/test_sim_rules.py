@@ -64,8 +64,7 @@ def test_merge_known_beats_unknown_and_newer_wins():
 
 
 def _params(goal, comm_range=5.0, detection_range=3.0):
-    return MissionParams(goal=goal, robot_speed=0.8, turn_rate=1.5, operator_speed=0.3, sensor_range=8.0,
-                         detection_range=detection_range, comm_range=comm_range, replan_period=2.0)
+    return MissionParams(goal=goal, detection_range=detection_range, comm_range=comm_range)
 
 
 def test_robot_senses_only_its_room_and_detects_adversaries_in_sight():

@@ -6,6 +6,7 @@ the time as an argument, and never sleep or read clocks.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Dict, Optional, Protocol, Set, Tuple
 
@@ -52,17 +53,53 @@ class PeerNews:
 
 @dataclass(frozen=True)
 class MissionParams:
-    """The mission's speeds and ranges, known to every agent."""
+    """The mission's speeds and ranges, known to every agent (the mission briefing).
+
+    The defaults are the mission file's (``world/mission.py`` takes them from here).
+
+    Attributes:
+        goal: the target ``p_G`` [m].
+        robot_speed: [m/s] (Scout-mini, as in the paper), > 0.
+        turn_rate: [rad/s], > 0.
+        operator_speed: [m/s], > 0.
+        sensor_range: ``r_s`` [m], > 0.
+        detection_range: adversaries in sight this close are detected [m] (``sec:problem``: the
+            sensor range), > 0.
+        comm_range: the range of ``eq:com`` [m], > 0; ``inf`` for unlimited.
+        replan_period: the operator's replanning period [s], > 0.
+        robots: team size, >= 1.
+    """
 
     goal: core.Point
-    robot_speed: float
-    turn_rate: float
-    operator_speed: float
-    sensor_range: float
-    detection_range: float
-    comm_range: float
-    replan_period: float
+    robot_speed: float = 0.8
+    turn_rate: float = 1.5
+    operator_speed: float = 0.3
+    sensor_range: float = 8.0
+    detection_range: float = 8.0
+    comm_range: float = 5.0
+    replan_period: float = 2.0
     robots: int = 1
+
+    def __post_init__(self) -> None:
+        try:
+            gx, gy = (float(v) for v in self.goal)
+        except (TypeError, ValueError):
+            raise ValueError(f"goal: expected (x, y) in metres, got {self.goal!r}") from None
+        if not (math.isfinite(gx) and math.isfinite(gy)):
+            raise ValueError(f"goal: not finite ({gx}, {gy})")
+        for name in POSITIVE_MISSION_VALUES:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0 \
+                    or (math.isinf(value) and name != "comm_range"):
+                unit = "inf or " if name == "comm_range" else ""
+                raise ValueError(f"{name}: must be {unit}a positive number, got {value!r}")
+        if isinstance(self.robots, bool) or not isinstance(self.robots, int) or self.robots < 1:
+            raise ValueError(f"robots: expected a whole number >= 1, got {self.robots!r}")
+
+
+# MissionParams' numbers, each > 0 (comm_range may be inf).
+POSITIVE_MISSION_VALUES = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "detection_range",
+                           "comm_range", "replan_period")
 
 
 @dataclass

@@ -12,10 +12,9 @@ from pathlib import Path
 from typing import Any, Dict, Mapping
 
 from bodyguards import core
-from bodyguards.agent.strategy_api import MissionParams
+from bodyguards.agent.strategy_api import POSITIVE_MISSION_VALUES, MissionParams
 
-_POSITIVE = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "detection_range", "comm_range",
-             "replan_period")
+_KEYS = ("goal", *POSITIVE_MISSION_VALUES, "robots")
 
 
 def to_dict(params: MissionParams) -> Dict[str, Any]:
@@ -30,34 +29,36 @@ def to_dict(params: MissionParams) -> Dict[str, Any]:
 def from_dict(values: Mapping[str, Any]) -> MissionParams:
     """A briefing from plain values, as :func:`to_dict` writes them.
 
+    ``goal`` is required; a value left out takes :class:`MissionParams`' default.
+
     Raises:
-        ValueError: naming the key that is missing or out of range.
+        ValueError: naming the key that is missing, unknown or out of range.
     """
+    unknown = sorted(set(values) - set(_KEYS))
+    if unknown:
+        raise ValueError(f"{unknown[0]}: unknown key (expected {', '.join(_KEYS)})")
+    if "goal" not in values:
+        raise ValueError("goal: missing")
+    goal = values["goal"]
+    if not isinstance(goal, (list, tuple)) or len(goal) != 2:
+        raise ValueError(f"goal: expected [x, y] in metres, got {goal!r}")
     try:
-        goal = values["goal"]
         gx, gy = (float(v) for v in goal)
-    except KeyError:
-        raise ValueError("goal: missing") from None
     except (TypeError, ValueError):
-        raise ValueError(f"goal: expected [x, y] in metres, got {values.get('goal')!r}") from None
+        raise ValueError(f"goal: expected [x, y] in metres, got {goal!r}") from None
     numbers = {}
-    for key in _POSITIVE:
+    for key in POSITIVE_MISSION_VALUES:
         if key not in values:
-            raise ValueError(f"{key}: missing")
+            continue
         raw = values[key]
+        if isinstance(raw, bool):
+            raise ValueError(f"{key}: expected a number, got {raw!r}")
         try:
-            number = math.inf if isinstance(raw, str) and raw.strip().lower() in ("inf", ".inf") else float(raw)
+            numbers[key] = math.inf if isinstance(raw, str) and raw.strip().lower() in ("inf", ".inf") else float(raw)
         except (TypeError, ValueError):
             raise ValueError(f"{key}: expected a number, got {raw!r}") from None
-        if not number > 0 or math.isnan(number) or (math.isinf(number) and key != "comm_range"):
-            raise ValueError(f"{key}: must be a positive number, got {raw!r}")
-        numbers[key] = number
-    robots = values.get("robots", 1)
-    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
-        raise ValueError(f"robots: expected a whole number >= 1, got {robots!r}")
-    if not (math.isfinite(gx) and math.isfinite(gy)):
-        raise ValueError(f"goal: not finite ({gx}, {gy})")
-    return MissionParams(goal=(gx, gy), robots=robots, **numbers)
+    extra = {"robots": values["robots"]} if "robots" in values else {}
+    return MissionParams(goal=(gx, gy), **numbers, **extra)
 
 
 def in_frame(params: MissionParams, goal: core.Point) -> MissionParams:

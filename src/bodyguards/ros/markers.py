@@ -16,8 +16,8 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from bodyguards import core
+from bodyguards.agent.strategy_api import AgentView
 from bodyguards.ros.convert import point_msg, stamp_of
-from bodyguards.sim.strategy_api import AgentView
 
 Color = Tuple[float, float, float, float]
 RED: Color = (0.9, 0.1, 0.1, 0.35)

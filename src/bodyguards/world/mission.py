@@ -9,15 +9,15 @@ Format (YAML, ``yaml.safe_load`` semantics; lengths in metres, times in seconds)
     adversaries:                 # optional, default none
       - {position: [x, y], risk_range: 3.0}
     robots: 3
-    # optional, with defaults:
-    robot_speed: 0.8             # [m/s]
+    # optional; the defaults of the speeds, ranges and period are MissionParams' own
+    robot_speed: 1.0             # [m/s]
     turn_rate: 1.5               # [rad/s]
-    operator_speed: 0.3          # [m/s]
-    sensor_range: 8.0
-    detection_range: 8.0         # [m] adversaries in sight this close are detected (the sensor range)
-    comm_range: 5.0              # a number, or .inf / "inf" for unlimited
-    replan_period: 2.0
-    time_limit: 3600.0
+    operator_speed: 0.5          # [m/s]
+    sensor_range: 6.0            # [m]
+    detection_range: 6.0         # [m] adversaries in sight this close are detected
+    comm_range: .inf             # [m] a number, or .inf / "inf" for unlimited
+    replan_period: 1.0           # [s]
+    time_limit: 1800.0           # [s] default 3600
     name: office                 # default: the file's stem
     faults:                      # default none (see bodyguards.world.faults)
       fail: [{robot: 1, time: 100}]
@@ -29,11 +29,12 @@ Format (YAML, ``yaml.safe_load`` semantics; lengths in metres, times in seconds)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Dict, Tuple
 
 from bodyguards import core
+from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.world import _yaml
 from bodyguards.world.errors import GridSizeError, PathLike, WorldError
 from bodyguards.world.faults import FAULT_KEYS, FaultSpec, RobotFailure
@@ -44,15 +45,11 @@ from bodyguards.world.stage_summary import grid_lines
 __all__ = ["AdversarySpec", "Mission", "load_mission", "mission_summary"]
 
 REQUIRED = ("world", "resolution", "start", "goal", "robots")
+# The briefing's speeds and ranges default as MissionParams declares them.
+_BRIEFING_DEFAULTS = {f.name: f.default for f in fields(MissionParams) if f.name not in ("goal", "robots")}
 DEFAULTS: Dict[str, Any] = {
     "adversaries": [],
-    "robot_speed": 0.8,
-    "turn_rate": 1.5,
-    "operator_speed": 0.3,
-    "sensor_range": 8.0,
-    "detection_range": 8.0,  # sec:problem: detected in sight within the sensor range r_s
-    "comm_range": 5.0,
-    "replan_period": 2.0,
+    **_BRIEFING_DEFAULTS,
     "time_limit": 3600.0,
     "name": None,
     "faults": None,
