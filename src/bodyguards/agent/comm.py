@@ -6,10 +6,6 @@ import math
 
 from bodyguards import core
 
-# [s] agents out of contact this long before they meet again: a new communication event (radios
-# flicker at the edge of range). The one default of the simulator, the agent runtime and the relay.
-EVENT_GAP_S = 10.0
-
 
 def in_contact(truth: core.GridMap, a: core.Point, b: core.Point, comm_range: float) -> bool:
     """True when agents at ``a`` and ``b`` [m] can exchange information.

@@ -16,9 +16,9 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from bodyguards import core
-from bodyguards.agent.comm import EVENT_GAP_S
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.names import OPERATOR, robot_index
+from bodyguards.agent.schedule import EVENT_GAP_S, EXCHANGE_PERIOD_S, ROBOT_PLAN_PERIOD_S
 from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
 from bodyguards.graph.following import remaining
 from bodyguards.graph.frames import GridGeometry, Pose2D, union_geometry, warp
@@ -49,8 +49,8 @@ class RuntimeConfig:
         sense_step: recompute the cleared cells after moving this far [m].
     """
 
-    plan_period: float = 2.0
-    packet_period: float = 2.0
+    plan_period: float = ROBOT_PLAN_PERIOD_S
+    packet_period: float = EXCHANGE_PERIOD_S
     contact_timeout: float = 3.0
     event_gap: float = EVENT_GAP_S
     waypoint_tolerance: float = 0.05

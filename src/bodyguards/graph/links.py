@@ -17,8 +17,8 @@ from typing import Dict, Generic, List, Mapping, Optional, Tuple, TypeVar
 
 from bodyguards import core
 from bodyguards.agent import comm
-from bodyguards.agent.comm import EVENT_GAP_S
 from bodyguards.agent.names import OPERATOR
+from bodyguards.agent.schedule import EVENT_GAP_S
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
 

@@ -32,8 +32,8 @@ import tf2_ros
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
-from bodyguards.agent.comm import EVENT_GAP_S
 from bodyguards.agent.names import OPERATOR, is_agent, robot_name
+from bodyguards.agent.schedule import EVENT_GAP_S
 from bodyguards.graph.briefing import resolve_mission
 from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of

@@ -52,20 +52,12 @@ def read_params() -> MapperParams:
     prefix = f"{namespace}/" if namespace else ""
     max_range = params.get("max_usable_range", 0.0, float, minimum=0.0)
     try:
-        config = MapperConfig(
-            resolution=params.get("resolution", 0.2, float, minimum=1e-6),
-            p_hit=params.get("p_hit", 0.7, float),
-            p_miss=params.get("p_miss", 0.4, float),
-            p_min=params.get("p_min", 0.12, float),
-            p_max=params.get("p_max", 0.97, float),
-            occupied_above=params.get("occupied_above", 0.6, float),
-            free_below=params.get("free_below", 0.45, float),
-            trinary=params.get("trinary", True, bool),
-            max_usable_range=max_range if max_range > 0 else math.inf,
-            extent=(params.get("xmin", -10.0, float), params.get("ymin", -10.0, float),
-                    params.get("xmax", 10.0, float), params.get("ymax", 10.0, float)),
-            grow_margin=params.get("grow_margin", 2.0, float, minimum=0.0),
-        )
+        xmin, ymin, xmax, ymax = MapperConfig.extent
+        extent = (params.get("xmin", xmin, float), params.get("ymin", ymin, float),
+                  params.get("xmax", xmax, float), params.get("ymax", ymax, float))
+        config = params.read_config(MapperConfig, ("resolution", "p_hit", "p_miss", "p_min", "p_max", "occupied_above",
+                                                   "free_below", "trinary", "grow_margin"),
+                                    max_usable_range=max_range if max_range > 0 else math.inf, extent=extent)
     except params.ParamError:
         raise
     except ValueError as err:  # a config's own check, naming the parameter

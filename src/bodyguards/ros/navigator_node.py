@@ -71,20 +71,10 @@ def read_params() -> NavigatorParams:
     try:
         footprint_value = rospy.get_param("~footprint", [])
         footprint = Footprint.from_value(footprint_value) if footprint_value else SCOUT_MINI
-        pursuit = PursuitConfig(
-            lookahead=params.get("lookahead", 0.6, float),
-            max_speed=params.get("max_speed", 0.8, float),
-            max_turn_rate=params.get("max_turn_rate", 1.5, float),
-            goal_tolerance=params.get("goal_tolerance", 0.2, float),
-            rotate_threshold=params.get("rotate_threshold", math.radians(60.0), float),
-            stuck_time=params.get("stuck_time", 6.0, float),
-            stuck_distance=params.get("stuck_distance", 0.1, float),
-        )
-        navigation = NavigationConfig(pursuit, replan_period=params.get("replan_period", 1.0, float),
-                                      planner_patience=params.get("planner_patience", 5.0, float),
-                                      recovery_distance=params.get("recovery_distance", 0.3, float),
-                                      recovery_speed=params.get("recovery_speed", 0.2, float),
-                                      max_recoveries=params.get("max_recoveries", 2, int))
+        pursuit = params.read_config(PursuitConfig, ("lookahead", "max_speed", "max_turn_rate", "goal_tolerance",
+                                                     "rotate_threshold", "stuck_time", "stuck_distance"))
+        navigation = params.read_config(NavigationConfig, ("replan_period", "planner_patience", "recovery_distance",
+                                                           "recovery_speed", "max_recoveries"), pursuit=pursuit)
     except params.ParamError:
         raise
     except ValueError as err:  # a config's own check, naming the parameter

@@ -59,10 +59,7 @@ def read_params() -> OperatorNodeParams:
         method=params.get("method", "bodyguards", str, choices=tuple(METHODS)),
         tick=params.get("tick", 0.5, float, minimum=0.01),
         startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
-        runtime=RuntimeConfig(
-            packet_period=params.get("packet_period", 2.0, float, minimum=0.01),
-            contact_timeout=params.get("contact_timeout", 3.0, float, minimum=0.01),
-        ),
+        runtime=params.read_config(RuntimeConfig, ("packet_period", "contact_timeout")),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
     )

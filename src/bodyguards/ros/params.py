@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
 
 import rospy
 import tf2_ros
@@ -55,6 +56,33 @@ def get(name: str, default: Any, kind: type = float, minimum: Optional[float] = 
     if choices is not None and value not in choices:
         raise ParamError(f"~{name}: expected one of {', '.join(map(str, choices))}, got {value!r}")
     return value
+
+
+_KINDS = {"float": float, "int": int, "bool": bool, "str": str}
+
+
+def read_config(cls: type, names: Sequence[str], **given: Any) -> Any:
+    """A config dataclass with each field of ``names`` read from ``~<field>``.
+
+    Each default is the dataclass's own (declared once, next to what it configures); the
+    parameter's type is the field's annotation (float, int, bool or str). Fields in ``given``
+    are taken as they are; the rest keep their defaults.
+
+    Raises:
+        ParamError: naming the parameter, for a wrong type or a value the dataclass refuses.
+    """
+    declared = {f.name: f for f in dataclasses.fields(cls)}
+    values = dict(given)
+    for name in names:
+        f = declared.get(name)
+        kind = _KINDS.get(f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")) if f else None
+        if f is None or kind is None or f.default is dataclasses.MISSING:
+            raise TypeError(f"{cls.__name__}.{name}: not a plain field with a default")
+        values[name] = get(name, f.default, kind)
+    try:
+        return cls(**values)
+    except ValueError as err:  # the dataclass's own check names the field, which is the parameter
+        raise ParamError(f"~{err}") from None
 
 
 def refuse(name: str, source: str) -> None:

@@ -82,12 +82,7 @@ def read_params() -> RobotNodeParams:
         goal_tolerance=params.get("goal_tolerance", 0.15, float, minimum=0.0),
         lookahead=params.get("lookahead", 1.0, float, minimum=0.0),
         startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
-        runtime=RuntimeConfig(
-            plan_period=params.get("plan_period", RuntimeConfig.plan_period, float, minimum=0.01),
-            packet_period=params.get("packet_period", RuntimeConfig.packet_period, float, minimum=0.01),
-            contact_timeout=params.get("contact_timeout", RuntimeConfig.contact_timeout, float, minimum=0.01),
-            event_gap=params.get("event_gap", RuntimeConfig.event_gap, float, minimum=0.0),
-        ),
+        runtime=params.read_config(RuntimeConfig, ("plan_period", "packet_period", "contact_timeout", "event_gap")),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
     )

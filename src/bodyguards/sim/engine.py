@@ -13,6 +13,7 @@ from bodyguards import core
 from bodyguards.agent import comm
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.names import robot_name
+from bodyguards.agent.schedule import EVENT_GAP_S, EXCHANGE_PERIOD_S, ROBOT_PLAN_PERIOD_S
 from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
 from bodyguards.sim.faults import FaultModel, cell_shift, registered_scan
 from bodyguards.sim.safety import SafetyMonitor
@@ -57,11 +58,11 @@ class SimConfig:
     """Simulation settings."""
 
     dt: float = 0.5                 # [s] step
-    robot_plan_period: float = 2.0  # [s]
-    exchange_period: float = 2.0    # [s] between repeated exchanges of agents still in contact
+    robot_plan_period: float = ROBOT_PLAN_PERIOD_S  # [s]
+    exchange_period: float = EXCHANGE_PERIOD_S      # [s] between repeated exchanges of agents still in contact
     time_limit: float = 3600.0      # [s]
     history_period: float = 5.0     # [s] between samples of the explored-area timeline
-    event_gap: float = comm.EVENT_GAP_S  # [s] out of contact this long before a new contact is a new event
+    event_gap: float = EVENT_GAP_S  # [s] out of contact this long before a new contact is a new event
     stranded_after: float = 10.0    # [s] at rest with no robot left working before the mission is stranded
     end_on_violation: bool = False  # end the mission ``violated`` at the operator's first safety violation
 
