@@ -88,6 +88,7 @@ def _broken(change) -> InfoPacket:
     (lambda m: setattr(m, "sender", "robot one"), "sender"),
     (lambda m: setattr(m, "acked_seq", [7]), "acked: 2 agents but 1 seq"),
     (lambda m: setattr(m, "acked", ["operator", "the relay"]), "acked: expected"),
+    (lambda m: setattr(m.plan, "mode", "wander"), "mode: expected one of explore"),
 ])
 def test_malformed_messages_raise_packet_errors_naming_the_field(change, message):
     with pytest.raises(PacketError, match=message):

@@ -20,8 +20,9 @@ class Plan:
 
     Attributes:
         waypoints: polyline to follow from the current position [m]; empty = stay.
-        mode: what the agent is doing: a robot "explore", "return", "ring" (to a ring meeting),
-            "wait", "idle" or "failed" (set by the simulator); the operator "move" or "wait".
+        mode: what the agent is doing (one of :data:`PLAN_MODES`): a robot "explore", "return",
+            "ring" (to a ring meeting), "wait", "idle" or "failed" (set by the simulator); the
+            operator "move" or "wait".
         target: the plan's goal point [m] (the operator's temporary goal), if any.
         estimate: the operator's estimated remaining distance to the goal [m], if known.
     """
@@ -30,6 +31,14 @@ class Plan:
     mode: str = "idle"
     target: Optional[core.Point] = None
     estimate: Optional[float] = None
+
+    def __post_init__(self) -> None:
+        if self.mode not in PLAN_MODES:
+            raise ValueError(f"mode: expected one of {', '.join(PLAN_MODES)}, got {self.mode!r}")
+
+
+# What a plan can say an agent is doing (Plan.mode).
+PLAN_MODES = ("explore", "return", "ring", "wait", "idle", "failed", "move")
 
 
 @dataclass(frozen=True)
