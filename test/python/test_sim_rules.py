@@ -70,7 +70,7 @@ def _params(goal, comm_range=5.0, detection_range=3.0):
 def test_robot_senses_only_its_room_and_detects_adversaries_in_sight():
     adversaries = [core.Adversary((3.5, 2.5), 1.0), core.Adversary((8.5, 1.5), 1.0)]
     sim = Simulation(ROOMS, (1.5, 1.5), [(1.5, 1.5)], adversaries, _params((9.5, 1.5)), ReferenceStrategy())
-    sim._sense(sim.robots[0])
+    sim.sense(sim.robots[0])
     grid = sim.robots[0].view.knowledge.grid
     assert grid.data[1, 3] == core.FREE and grid.data[1, 5] == core.OCCUPIED
     assert grid.data[1, 8] == core.UNKNOWN          # behind the wall
@@ -136,7 +136,7 @@ def test_mapped_is_not_cleared_and_detection_matches_clearing():
     long_hall = ascii_grid(["#" * 14, "#" + "." * 12 + "#", "#" * 14])
     adversaries = [core.Adversary((9.5, 1.5), 1.0), core.Adversary((3.5, 1.5), 1.0)]
     sim = Simulation(long_hall, (1.5, 1.5), [(1.5, 1.5)], adversaries, _params((12.5, 1.5)), ReferenceStrategy())
-    sim._sense(sim.robots[0])
+    sim.sense(sim.robots[0])
     k = sim.robots[0].view.knowledge
     assert k.grid.data[1, 9] == core.FREE          # mapped from 8 m away ...
     assert not k.cleared[1, 9]                     # ... but not cleared (detection range 3 m)

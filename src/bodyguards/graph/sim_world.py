@@ -254,7 +254,7 @@ class SimWorld:
         """
         before = agent.view.position
         heading, distance, plan = agent.heading, agent.distance, agent.view.plan
-        self.sim._move(agent, dt)
+        self.sim.move(agent, dt)
         after = agent.view.position
         passed = plan.waypoints[:len(plan.waypoints) - len(agent.view.plan.waypoints)]
         walked = [before, *passed, after]
@@ -312,8 +312,7 @@ class SimWorld:
         operator.trajectory.append((sim.t + dt, *operator.view.position))
         if self.operator_map_seen:  # until its first map, the operator has not been told anything
             sim.safety.check(operator.view.position, self.operator_map_here(), dt)
-        if sim.t >= sim._next_history:
-            sim._record_history()
+        sim.record_history_if_due()
         sim.t += dt
         sim.conclude_step(before)
         return ended
@@ -339,7 +338,7 @@ class SimWorld:
     def _step_robots(self, dt: float) -> List[Tuple[int, Navigation]]:
         sim = self.sim
         for robot in sim.working_robots():
-            sim._sense(robot)
+            sim.sense(robot)
         ended: List[Tuple[int, Navigation]] = []
         for index, nav in list(self.navigation.items()):
             robot = sim.robots[index]

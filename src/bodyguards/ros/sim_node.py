@@ -197,8 +197,8 @@ class SimNode:
 
     def on_counts(self, msg: LinkCounts) -> None:
         """The relay's running totals: its lost delivery attempts are the lost exchanges."""
-        with self.lock:  # totals only grow; max() keeps a reordered older total from counting
-            self.world.sim.faults.lost_exchanges = max(self.world.sim.faults.lost_exchanges, msg.lost)
+        with self.lock:
+            self.world.sim.faults.count_lost(msg.lost)
 
     def on_planning_times(self, msg: PlanningTimes) -> None:
         """An agent node's planner call durations: the summary's ``planning_ms``."""
@@ -349,11 +349,11 @@ class SimNode:
             except rospy.ROSInterruptException:
                 return
             with self.lock:
-                self.world.sim.t = rospy.get_time() - self.clock_offset
+                self.world.sim.pass_time(rospy.get_time() - self.clock_offset)
             self._publish_state()
         while not rospy.is_shutdown():
             with self.lock:
-                self.world.sim.t += self.p.dt
+                self.world.sim.pass_time(self.world.sim.t + self.p.dt)
             self._publish_clock()
             self._publish_state()
             time.sleep(period)

@@ -124,7 +124,8 @@ class Simulation:
         self.longest_rest = 0.0  # the operator's longest time at rest short of the goal [s]
 
     # ---- sensing and communication -------------------------------------------------
-    def _sense(self, robot: Agent) -> None:
+    def sense(self, robot: Agent) -> None:
+        """``robot``'s sensing at its pose: the cells it sees, the adversaries it detects."""
         view = robot.view
         if robot.sensed_at == view.position:
             return  # a 360-degree sensor at the same spot on a static world sees nothing new
@@ -214,7 +215,8 @@ class Simulation:
                 a.next_plan = b.next_plan = self.t  # a meeting: both plan now, from the same knowledge
 
     # ---- motion --------------------------------------------------------------------
-    def _move(self, agent: Agent, dt: float) -> None:
+    def move(self, agent: Agent, dt: float) -> None:
+        """Moves ``agent`` along its plan for ``dt`` [s] at its speed and turn-rate limits."""
         view = agent.view
         budget = agent.speed * dt
         turn_budget = agent.turn_rate * dt
@@ -270,7 +272,7 @@ class Simulation:
         self.apply_failures()
         working = self.working_robots()
         for r in working:
-            self._sense(r)
+            self.sense(r)
         for r in working:
             self._exchange(r, self.operator)
         for i, a in enumerate(working):
@@ -283,12 +285,11 @@ class Simulation:
             self._plan(self.operator, robot=False)
         before = self.operator.view.position
         for agent in [*working, self.operator]:
-            self._move(agent, dt)
+            self.move(agent, dt)
         for agent in [*self.robots, self.operator]:
             agent.trajectory.append((self.t + dt, *agent.view.position))
         self.safety.check(self.operator.view.position, self.operator.view.knowledge.grid, dt)
-        if self.t >= self._next_history:
-            self._record_history()
+        self.record_history_if_due()
         self.t += dt
         self.conclude_step(before)
         for listener in self.listeners:
@@ -362,6 +363,15 @@ class Simulation:
         for r in self.robots:
             known |= r.view.knowledge.grid.data >= 0
         return known
+
+    def record_history_if_due(self) -> None:
+        """Samples the explored-area timeline when ``history_period`` has passed since the last sample."""
+        if self.t >= self._next_history:
+            self._record_history()
+
+    def pass_time(self, t: float) -> None:
+        """Time goes on to ``t`` [s] with nothing happening (after the mission's end)."""
+        self.t = max(self.t, float(t))
 
     def _record_history(self) -> None:
         cell = self.truth.resolution**2

@@ -65,6 +65,13 @@ class FaultModel:
         self.lost_exchanges += lost
         return lost
 
+    def count_lost(self, total: int) -> None:
+        """Exchange attempts lost elsewhere (the ROS graph's relay): its running ``total``.
+
+        Totals only grow; an older total that arrives late does not count.
+        """
+        self.lost_exchanges = max(self.lost_exchanges, int(total))
+
     def scan_ranges(self, sensor_range: float, detection_range: float) -> Tuple[float, float]:
         """This scan's sensing and detection ranges [m] (the nominal ones without range noise)."""
         m = self.spec.range_noise
