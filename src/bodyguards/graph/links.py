@@ -17,7 +17,7 @@ from typing import Dict, Generic, List, Mapping, Optional, Tuple, TypeVar
 
 from bodyguards import core
 from bodyguards.agent import comm
-from bodyguards.agent.names import OPERATOR
+from bodyguards.agent.contacts import ContactClock, event_kind
 from bodyguards.agent.schedule import EVENT_GAP_S
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
@@ -123,27 +123,19 @@ class ContactEvent:
 
 
 class ContactTracker:
-    """Turns link states into communication events: a contact after ``gap`` [s] apart is a new one.
-
-    Radios flicker at the edge of range, so the embedded simulator counts a contact as a new
-    event only after a real gap; this does the same.
-    """
+    """Turns link states into communication events (:class:`~bodyguards.agent.contacts.ContactClock`'s rule)."""
 
     def __init__(self, gap: float = EVENT_GAP_S):
-        self.gap = gap
-        self._last: Dict[Tuple[str, str], float] = {}
+        self.clock = ContactClock(gap)
 
     def update(self, link: Link, t: float) -> Optional[ContactEvent]:
         """Records ``link`` at time ``t`` [s]; returns the event it starts, if any."""
         if not link.connected:
             return None
         key = pair(link.a, link.b)
-        new = t - self._last.get(key, -math.inf) > self.gap
-        self._last[key] = t
-        if not new:
+        if not self.clock.contact(key, t):
             return None
-        kind = "return" if OPERATOR in key else "meeting"
-        return ContactEvent(t, kind, key)
+        return ContactEvent(t, event_kind(key), key)
 
 
 P = TypeVar("P")

@@ -11,6 +11,7 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.agent import comm
+from bodyguards.agent.contacts import ContactClock, event_kind
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.names import robot_name
 from bodyguards.agent.schedule import EVENT_GAP_S, EXCHANGE_PERIOD_S, ROBOT_PLAN_PERIOD_S
@@ -106,7 +107,7 @@ class Simulation:
         self.status: Optional[str] = None
         self._last_exchange: Dict[Tuple[str, str], float] = {}
         self._in_contact: Dict[Tuple[str, str], bool] = {}
-        self._last_contact: Dict[Tuple[str, str], float] = {}
+        self._contacts = ContactClock(self.config.event_gap)
         self.operator = Agent(AgentView("operator", -1, start, Knowledge.unknown_like(truth), params),
                               params.operator_speed)
         self.robots = [
@@ -172,14 +173,13 @@ class Simulation:
         a.view.contacts.add(b.view.name)
         b.view.contacts.add(a.view.name)
         # Radios flicker at the edge of range: a contact is a new event only after a real gap.
-        new_event = self.t - self._last_contact.get(key, -math.inf) > self.config.event_gap
-        self._last_contact[key] = self.t
+        new_event = self._contacts.contact(key, self.t)
         if not due:
             return
         self._last_exchange[key] = self.t
         operator_involved = b is self.operator
         if new_event:
-            kind = "return" if operator_involved else "meeting"
+            kind = event_kind(key)
             rule = ""
             if operator_involved:
                 returning = a.view.plan.mode in ("return", "wait")
