@@ -10,14 +10,12 @@ import time
 from contextlib import ExitStack
 from pathlib import Path
 
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.engine import OUTCOMES, SimConfig
 from bodyguards.sim.metrics import format_summary, summary
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.registry import METHODS
 
 GENERATED = "generated:"  # `bodyguards run generated:SEED`: the safety bench's world of that seed
-# Mission outcomes; anything else (an interrupted run) makes `bodyguards run` exit with status 1.
-OUTCOMES = ("reached", "unreachable", "stranded", "timeout", "violated")
 
 
 def _load(path: str):

@@ -35,7 +35,7 @@ import numpy as np
 from bodyguards import core
 from bodyguards.agent.strategy_api import Plan
 from bodyguards.graph.frames import GridGeometry, Pose2D, warp
-from bodyguards.sim.engine import Agent, Event, Simulation
+from bodyguards.sim.engine import UNREACHABLE, Agent, Event, Simulation
 
 GOAL_REACHED_M = 1e-3  # [m] the simulated base stops exactly on its goal
 START_TOLERANCE = 1e-3  # [m], [rad]: a tracked robot found elsewhere at the start is not where we think
@@ -362,7 +362,7 @@ class SimWorld:
     def start(self) -> Optional[str]:
         """Checks the mission can be done at all; returns "unreachable" if not."""
         if not self.sim.goal_safely_reachable():
-            self.sim.status = "unreachable"
+            self.sim.status = UNREACHABLE
             return self.sim.status
         return None
 

@@ -54,6 +54,12 @@ class Event:
     rule: str = ""
 
 
+# How a mission ends (``Simulation.status``, ``summary.json``'s ``status``); a run stopped before
+# any of these (interrupted) has no outcome.
+REACHED, UNREACHABLE, STRANDED, TIMEOUT, VIOLATED = "reached", "unreachable", "stranded", "timeout", "violated"
+OUTCOMES = (REACHED, UNREACHABLE, STRANDED, TIMEOUT, VIOLATED)
+
+
 @dataclass
 class SimConfig:
     """Simulation settings."""
@@ -306,14 +312,14 @@ class Simulation:
         if self._resting_since is not None:
             self.longest_rest = max(self.longest_rest, self.t - self._resting_since)
         if self.config.end_on_violation and self.safety.report.violations:
-            self.status = "violated"
+            self.status = VIOLATED
         elif math.dist(self.operator.view.position, self.params.goal) <= GOAL_TOLERANCE:
             self.reach_time = self.t
-            self.status = "reached"
+            self.status = REACHED
         elif self._stranded():
-            self.status = "stranded"
+            self.status = STRANDED
         elif self.t >= self.config.time_limit:
-            self.status = "timeout"
+            self.status = TIMEOUT
 
     def apply_failures(self) -> List[Agent]:
         """Fails every robot whose failure time has come; returns those that failed now."""
@@ -395,7 +401,7 @@ class Simulation:
         for agent in [self.operator, *self.robots]:
             agent.trajectory.append((0.0, *agent.view.position))
         if not self.goal_safely_reachable():
-            self.status = "unreachable"
+            self.status = UNREACHABLE
             return self.status
         while self.status is None:
             self.step()
