@@ -71,9 +71,12 @@ for t in "$ROOT"/test/rostest/*.test; do
   fi
   out="$RESULTS/rostest_$name"
   mkdir -p "$out"
+  # A mission's own output (summary.json, logs) goes with the results, which are removed at exit.
+  mission_out=()
+  if grep -q '<arg name="out"' "$t"; then mission_out=("out:=$out/mission"); fi
   failures_before=${#failed_suites[@]}
   ROS_TEST_RESULTS_DIR="$out" run_suite "rostest $name" rostest --results-base-dir "$out" \
-    --results-filename "rostest_$name.xml" bodyguards "$(basename "$t")"
+    --results-filename "rostest_$name.xml" bodyguards "$(basename "$t")" "${mission_out[@]}"
   cases=("$out"/bodyguards/rosunit-*.xml)
   for x in "${cases[@]}"; do count_junit "$x"; done
   if [[ ${#cases[@]} -eq 0 && ${#failed_suites[@]} -gt $failures_before ]]; then failed=$((failed + 1)); fi

@@ -19,7 +19,6 @@ import argparse
 import os
 import shutil
 import sys
-import tempfile
 from pathlib import Path
 from typing import List, Optional, Sequence
 
@@ -85,10 +84,11 @@ def config_for(args: argparse.Namespace) -> Path:
     else:
         raise ValueError("give --mission, or --fit X,Y / --briefing with a goal")
     out = args.out
-    if out is None:
-        handle, name = tempfile.mkstemp(prefix="bodyguards_", suffix=".rviz")
-        os.close(handle)
-        out = Path(name)
+    if out is None:  # one file per layout, written again at each start: nothing piles up
+        home = Path(os.environ.get("ROS_HOME", Path.home() / ".ros"))
+        name = Path(args.mission).stem if args.mission else "hardware"
+        out = home / "bodyguards" / f"{name}_{robots}_robots.rviz"
+        out.parent.mkdir(parents=True, exist_ok=True)
     return write_config(RvizLayout(robots=robots, world=rect), out)
 
 
