@@ -166,14 +166,19 @@ def _robot_height(items: List[Placed], units: Units) -> float:
     return robot_height(items, units, DEFAULT_ROBOT_HEIGHT)
 
 
-def _given_height(world_file: StageFile, value: float) -> float:
+def _positive(world_file: StageFile, name: str, value) -> float:
+    """``value`` as a positive finite number; else a WorldError naming ``name`` and the file."""
     try:
-        height = float(value)
+        number = float(value)
     except (TypeError, ValueError):
-        height = math.nan
-    if not (math.isfinite(height) and height > 0):
-        raise WorldError(f"robot_height: expected a positive number [m], got {value!r}", world_file.path)
-    return height
+        number = math.nan
+    if not (math.isfinite(number) and number > 0):
+        raise WorldError(f"{name}: expected a positive number [m], got {value!r}", world_file.path)
+    return number
+
+
+def _given_height(world_file: StageFile, value: float) -> float:
+    return _positive(world_file, "robot_height", value)
 
 
 def _with_solids(grid: core.GridMap, blocking: List[Solid]) -> core.GridMap:
@@ -199,13 +204,7 @@ def _is_floorplan(item: Placed, named: bool) -> bool:
 
 def _resolution(world_file: StageFile, units: Units, resolution: Optional[float]) -> float:
     if resolution is not None:
-        try:
-            res = float(resolution)
-        except (TypeError, ValueError):
-            res = math.nan
-        if not (math.isfinite(res) and res > 0):
-            raise WorldError(f"resolution: expected a positive number [m], got {resolution!r}", world_file.path)
-        return res
+        return _positive(world_file, "resolution", resolution)
     prop = world_file.settings.get("resolution")
     if prop is None:
         return DEFAULT_RESOLUTION
