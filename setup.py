@@ -15,9 +15,11 @@ setup(
             "bodyguards.ros",
             "bodyguards.sim",
             "bodyguards.strategy",
+            "bodyguards.tablet",
             "bodyguards.viz",
             "bodyguards.world",
         ],
         package_dir={"": "src"},
+        package_data={"bodyguards.tablet": ["static/*.html", "static/*.js", "static/*.css"]},
     )
 )

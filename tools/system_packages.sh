@@ -4,6 +4,8 @@
 #   Ubuntu 20.04: ROS Noetic from /opt/ros/noetic (ros-noetic-* packages).
 # Both: rviz (with its Python bindings), Xvfb and ImageMagick for the RViz check
 # (test/rostest/rviz_check.test: rviz under a virtual X server, a screenshot with `import`).
+# Debian 12: chromium and chromium-driver for the tablet page's real-browser test
+# (test/python/test_tablet_browser.py drives /usr/bin/chromium through /usr/bin/chromedriver).
 set -euo pipefail
 
 COMMON=(cmake make g++ pkg-config python3-dev python3-venv libopencv-dev libeigen3-dev
@@ -22,7 +24,7 @@ else
             libnodeletlib-dev pluginlib-dev python3-rostest python3-rosbag ros-message-generation
             ros-message-runtime libompl-dev catkin-lint python3-actionlib python3-move-base-msgs
             python3-tf2-ros python3-tf2-msgs python3-sensor-msgs python3-diagnostic-msgs
-            rviz python3-rviz)
+            rviz python3-rviz chromium chromium-driver)
 fi
 
 missing=()

@@ -26,6 +26,25 @@ def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
     return tuple(grids)
 
 
+def _address(text: str) -> tuple[str, int]:
+    from bodyguards.tablet.access import parse_address
+
+    try:
+        return parse_address(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def _pace(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number (or inf), got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``bodyguards`` argument parser."""
     parser = argparse.ArgumentParser(prog="bodyguards", description=__doc__)
@@ -68,6 +87,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")
+    tablet = run.add_argument_group("the operator's tablet (a live web page; README: The operator's tablet)")
+    tablet.add_argument("--serve", type=_address, default=None, metavar="[HOST:]PORT",
+                        help="serve the page while the mission runs, then until Ctrl-C (HOST default 127.0.0.1; "
+                             "another address needs BODYGUARDS_TABLET_KEY)")
+    tablet.add_argument("--pace", type=_pace, default=None, metavar="X",
+                        help="with --serve: run at X times real time (default 1; inf: as fast as it can)")
     faults = run.add_argument_group("faults (replace the mission's faults: keys)")
     faults.add_argument("--fail", action="append", type=options.failure, default=None, metavar="ROBOT@TIME",
                         help="robot ROBOT stops and falls silent at TIME [s] (repeatable)")

@@ -136,15 +136,21 @@ def run_main(args) -> int:
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 1
+    tablet = _tablet(args, sim)
+    if tablet is False:
+        return 1
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     update, bar = _progress(sim.config.time_limit)
     written = [out / "summary.json"]
     t0 = time.perf_counter()
     stop = StopOnSignal()
+    interrupted = False
 
     def step_done(t: float) -> None:
         stop.check()
+        if tablet is not None:
+            tablet.after_step(sim)
         if update is not None:
             update(t)
 
@@ -155,8 +161,11 @@ def run_main(args) -> int:
 
                 records.enter_context(MissionBag(out / "mission.bag", sim))
                 written.append(out / "mission.bag")
+            if tablet is not None:
+                tablet.after_step(sim)  # the page shows the start at once
             sim.run(progress=step_done)
     except KeyboardInterrupt:
+        interrupted = True
         print("interrupted: writing what was measured so far", file=sys.stderr)
     finally:
         if bar is not None:
@@ -167,7 +176,48 @@ def run_main(args) -> int:
     print(format_summary(result))
     for path in written:
         print(f"wrote {path}")
+    if tablet is not None:
+        _linger(tablet, interrupted)
     return 0 if result["status"] in OUTCOMES else 1
+
+
+def _tablet(args, sim):
+    """The tablet session of ``--serve`` (None without it; False after printing an error)."""
+    import os
+
+    serve = getattr(args, "serve", None)
+    pace = getattr(args, "pace", None)
+    if serve is None:
+        if pace is not None:
+            print("error: --pace: needs --serve (without it the mission runs as fast as it can)", file=sys.stderr)
+            return False
+        return None
+    from bodyguards.tablet.access import KEY_ENV
+    from bodyguards.tablet.live import TabletSession
+
+    try:
+        session = TabletSession(sim, serve[0], serve[1], 1.0 if pace is None else pace, os.environ.get(KEY_ENV))
+        url = session.start()
+    except (ValueError, OSError) as err:
+        print(f"error: --serve {serve[0]}:{serve[1]}: {err}", file=sys.stderr)
+        return False
+    print(f"tablet: serving {url}{'?key=...' if session.access.key else ''}", flush=True)
+    return session
+
+
+def _linger(tablet, interrupted: bool) -> None:
+    """After the mission the page stays up, showing how it ended, until Ctrl-C or SIGTERM."""
+    try:
+        if not interrupted:
+            print("tablet: mission over; serving until Ctrl-C", flush=True)
+            with StopOnSignal() as stop:
+                while stop.signum is None:
+                    time.sleep(0.2)
+    finally:
+        stats = tablet.server.stats()
+        tablet.close()
+        print(f"tablet: {stats['connections']} connections, {stats['dropped']} messages dropped for slow pages, "
+              f"rejected {stats['rejected'] or 'nothing'}")
 
 
 class StopOnSignal:

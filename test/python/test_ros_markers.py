@@ -13,6 +13,8 @@ import math
 from pathlib import Path
 
 import pytest
+from bodyguards.sim.command import METHODS
+from bodyguards.sim.strategy_api import MissionParams, Plan
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray

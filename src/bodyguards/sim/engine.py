@@ -128,6 +128,9 @@ class Simulation:
         self.estimates: List[Tuple[float, float]] = []
         self._next_history = 0.0
         self._resting_since: Optional[float] = None  # the operator has not moved since [s]
+        # The operator's own pause (the tablet's pause button): while True it does not move.
+        # Planning, sensing, exchanges and every safety rule go on; pausing only stops it.
+        self.operator_held = False
         self.longest_rest = 0.0  # the operator's longest time at rest short of the goal [s]
 
     # ---- sensing and communication -------------------------------------------------
@@ -290,7 +293,7 @@ class Simulation:
         if self.t >= self.operator.next_plan:
             self._plan(self.operator, robot=False)
         before = self.operator.view.position
-        for agent in [*working, self.operator]:
+        for agent in [*working, *([] if self.operator_held else [self.operator])]:
             self.move(agent, dt)
         for agent in [*self.robots, self.operator]:
             agent.trajectory.append((self.t + dt, *agent.view.position))
