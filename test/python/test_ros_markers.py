@@ -13,8 +13,6 @@ import math
 from pathlib import Path
 
 import pytest
-from bodyguards.sim.command import METHODS
-from bodyguards.sim.strategy_api import MissionParams, Plan
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
@@ -23,8 +21,10 @@ from bodyguards import core
 from bodyguards.agent.strategy_api import MissionParams, Plan
 from bodyguards.graph.agent import AgentRuntime
 from bodyguards.ros import marker_rules, markers
+from bodyguards.sim.command import METHODS
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.runner import build_simulation
+from bodyguards.sim.strategy_api import MissionParams, Plan
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.strategy.registry import METHODS
 from bodyguards.world.faults import FaultSpec, RobotFailure
