@@ -10,7 +10,7 @@ from bodyguards.bench import options
 
 # `bodyguards bench SUITE` -> the module in bodyguards.bench whose main(args) runs it (imported on use).
 BENCH_MODULES = {"core": "core_bench", "sim": "sim_bench", "table1": "table1", "safety": "safety_bench",
-                 "faults": "faults_bench", "sensitivity": "sensitivity"}
+                 "faults": "faults_bench", "sensitivity": "sensitivity", "tablet": "tablet_bench"}
 
 
 def _grid_list(text: str) -> tuple[tuple[int, int], ...]:
@@ -68,10 +68,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     _add_experiments(suites)
 
-    from bodyguards.bench import faults_bench, safety_bench
+    from bodyguards.bench import faults_bench, safety_bench, tablet_bench
 
     safety_bench.add_parser(suites)
     faults_bench.add_parser(suites)
+    tablet_bench.add_parser(suites)
 
     run = commands.add_parser("run", help="run one mission in the embedded simulator")
     run.add_argument("mission", help="mission YAML file, or generated:SEED for the safety bench's world of SEED")

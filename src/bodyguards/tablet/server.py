@@ -115,6 +115,7 @@ class TabletServer:
         self._loop: Optional[asyncio.AbstractEventLoop] = None
         self._runner: Optional[web.AppRunner] = None
         self._thread: Optional[threading.Thread] = None
+        self._pump: Optional[asyncio.Task] = None
 
     # ---- lifecycle -------------------------------------------------------------------
     def start(self) -> str:
@@ -158,7 +159,7 @@ class TabletServer:
         site = web.TCPSite(self._runner, self.access.host, self.port)
         await site.start()
         self.port = self._runner.addresses[0][1]
-        asyncio.get_running_loop().create_task(self._broadcast())
+        self._pump = asyncio.get_running_loop().create_task(self._broadcast())
 
     @property
     def url(self) -> str:
@@ -178,6 +179,8 @@ class TabletServer:
         self._thread = None
 
     async def _close_clients(self) -> None:
+        if self._pump is not None:
+            self._pump.cancel()
         for client in list(self.clients):
             client.outbox.close()
             await client.ws.close()
