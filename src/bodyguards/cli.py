@@ -104,6 +104,13 @@ def build_parser() -> argparse.ArgumentParser:
     faults.add_argument("--range-noise", type=options.metres, default=None, metavar="M",
                         help="each scan's sensing range is off by up to M [m]")
 
+    replay = commands.add_parser("replay", help="the tablet page over a recorded mission (bodyguards run --bag)")
+    replay.add_argument("bag", help="mission.bag written by bodyguards run --bag")
+    replay.add_argument("--serve", type=_address, required=True, metavar="[HOST:]PORT",
+                        help="where to serve the page (HOST default 127.0.0.1; another needs BODYGUARDS_TABLET_KEY)")
+    replay.add_argument("--speed", type=_pace, default=1.0, metavar="X", help="playback at X times real time")
+    replay.add_argument("--mission", default=None, help="the mission YAML, to show its goal (a bag does not hold it)")
+
     check = commands.add_parser("check", help="load and validate a mission or a Stage world; print what it holds")
     check.add_argument("mission", help="mission YAML file, or a Stage .world file")
     check.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
@@ -144,6 +151,10 @@ def main(argv: list[str] | None = None) -> int:
         import importlib
 
         return importlib.import_module(f"bodyguards.bench.{BENCH_MODULES[args.suite]}").main(args)
+    if args.command == "replay":
+        from bodyguards.tablet import replay
+
+        return replay.main(args)
     from bodyguards import mission_cli as command
 
     if args.command == "run":

@@ -209,6 +209,8 @@ def test_loopback_is_open_another_address_needs_the_key():
     ('{"type": "goto", "x": 1}', "unknown_type"), ('{"type": "ack"}', "bad_id"),
     ('{"type": "ack", "id": -1}', "bad_id"), ('{"type": "ack", "id": true}', "bad_id"),
     ('{"type": "ack", "id": "3"}', "bad_id"), ("[" * 500 + "]" * 500, "not_object"),
+    ('{"type": "seek"}', "bad_time"), ('{"type": "seek", "t": "5"}', "bad_time"),
+    ('{"type": "seek", "t": NaN}', "bad_time"), ('{"type": "seek", "t": 1e999}', "bad_time"),
 ])
 def test_malformed_messages_are_refused_with_a_reason(text, reason):
     with pytest.raises(BadMessageError) as err:
@@ -226,6 +228,9 @@ def test_commands_pause_resume_and_acknowledge():
     assert not controls.paused
     assert controls.take_acks() == [4] and controls.take_acks() == []
     assert parse_command('{"type": "ack", "id": 2}') == Command("ack", 2)
+    controls.apply(parse_command('{"type": "seek", "t": 12}'))
+    controls.apply(parse_command('{"type": "seek", "t": 14.5}'))
+    assert controls.take_seek() == 14.5 and controls.take_seek() is None
 
 
 # ---- pacing ---------------------------------------------------------------------------

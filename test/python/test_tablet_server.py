@@ -95,6 +95,8 @@ def test_commands_reach_the_controls_and_bad_messages_are_answered_not_fatal(ser
             for bad in ("{oops", "[]", '{"type": "teleport", "x": 3}', '{"type": "ack", "id": "x"}', "x" * 5000):
                 await ws.send_str(bad)
                 assert (await _first(ws, "error"))["reason"]
+            await ws.send_str('{"type": "seek", "t": 3}')  # a replay's command, not a live mission's
+            assert (await _first(ws, "error"))["reason"] == "not_here"
             await ws.send_bytes(b"\x01\x02")
             assert (await _first(ws, "error"))["reason"] == "not_text"
             await ws.send_str('{"type": "pause"}')
@@ -109,7 +111,8 @@ def test_commands_reach_the_controls_and_bad_messages_are_answered_not_fatal(ser
     assert asyncio.run(scenario()) == [3]
     assert not server.controls.paused
     rejected = server.stats()["rejected"]
-    assert rejected == {"not_json": 1, "not_object": 1, "unknown_type": 1, "bad_id": 1, "too_long": 1, "not_text": 1}
+    assert rejected == {"not_json": 1, "not_object": 1, "unknown_type": 1, "bad_id": 1, "too_long": 1, "not_text": 1,
+                        "not_here": 1}
 
 
 def test_a_map_change_reaches_a_connected_client_as_a_delta(served):

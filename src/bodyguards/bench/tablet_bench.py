@@ -3,8 +3,10 @@
 Each case runs the same mission, unpaced (as fast as it can), while serving the tablet on a
 free loopback port, and prints simulated seconds per wall second with the server's figures:
 messages dropped for slow clients, the stuck client's outbox length and the process's peak
-memory. A client that never reads must not change the speed: its outbox is bounded and the
-mission never waits for the server.
+memory. The stuck client completes the websocket handshake and then reads nothing, with a 4 KiB
+receive buffer; the server's heartbeat is set longer than the run so that it stays connected.
+A client that never reads must not change the speed: its outbox is bounded and the mission
+never waits for the server.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from bodyguards.strategy.registry import METHODS
 
 DEFAULT_MISSION = Path(__file__).resolve().parents[3] / "worlds" / "office.yaml"
 CASES = ("no client", "never reads", "reads")
+STUCK_FOR_S = 3600.0  # [s] heartbeat of the bench's server: longer than any run
 HANDSHAKE = (b"GET /ws HTTP/1.1\r\nHost: bench\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
              b"Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n")
 
@@ -39,8 +42,9 @@ def add_parser(suites) -> None:
 
 def _stuck_client(port: int) -> socket.socket:
     """A websocket client that completes the handshake and then never reads a byte."""
-    sock = socket.create_connection(("127.0.0.1", port))
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+    sock = socket.socket()
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # before connecting: the window stays small
+    sock.connect(("127.0.0.1", port))
     sock.sendall(HANDSHAKE)
     return sock
 
@@ -67,9 +71,12 @@ def _reading_client(url: str, stop: threading.Event, counts: dict) -> threading.
 def run_case(mission, case: str, seed: int) -> dict:
     """One served run of ``mission``; returns its figures."""
     from bodyguards.tablet.live import TabletSession
+    from bodyguards.tablet.server import ServerConfig
 
     sim = build_simulation(mission, METHODS["bodyguards"](), seed=seed)
-    session = TabletSession(sim, "127.0.0.1", 0, pace=math.inf)
+    # No heartbeat: the stuck client stays connected for the whole run (with one it is closed
+    # after about 1.5 heartbeats, which would make its case easier than it is).
+    session = TabletSession(sim, "127.0.0.1", 0, pace=math.inf, config=ServerConfig(heartbeat=STUCK_FOR_S))
     url = session.start()
     stop, counts, client, reader = threading.Event(), {}, None, None
     if case == "never reads":

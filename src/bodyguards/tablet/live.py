@@ -143,12 +143,13 @@ class TabletSession:
         port: port (0: any free one).
         pace: real-time multiple.
         key: the shared key (None: none; then only a loopback ``host`` is allowed).
+        config: server settings (default ``ServerConfig()``).
 
     Raises:
         ValueError: a non-loopback host without a key, or a bad pace.
     """
 
-    def __init__(self, sim, host: str, port: int, pace: float = 1.0, key: Optional[str] = None):
+    def __init__(self, sim, host: str, port: int, pace: float = 1.0, key: Optional[str] = None, config=None):
         from bodyguards.tablet.access import Access
         from bodyguards.tablet.server import TabletServer
 
@@ -157,7 +158,7 @@ class TabletSession:
         self.controls = Controls()
         self.bridge = SimTablet(self.hub, self.controls, Pacer(pace),
                                 getattr(sim.strategy, "operator_params", None))
-        self.server = TabletServer(self.hub, self.controls, self.access, port)
+        self.server = TabletServer(self.hub, self.controls, self.access, port, config)
 
     def start(self) -> str:
         """Starts serving; returns the URL (raises ``OSError`` if the address cannot be bound)."""

@@ -3,20 +3,25 @@
 from __future__ import annotations
 
 import json
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Optional
 
 MAX_MESSAGE_BYTES = 1024  # the page's messages are tiny; anything longer is refused unread
-COMMANDS = ("pause", "resume", "ack")
+COMMANDS = ("pause", "resume", "ack", "seek")
+LIVE_COMMANDS = frozenset({"pause", "resume", "ack"})  # a live mission: the operator's pause, alerts
+REPLAY_COMMANDS = frozenset({"pause", "resume", "seek"})  # a replay: playback pause and the time slider
 
 
 @dataclass(frozen=True)
 class Command:
-    """A checked command: ``pause``/``resume`` the operator's own motion, or ``ack`` alert ``alert``."""
+    """A checked command: ``pause``/``resume`` the operator's own motion (in a replay: playback),
+    ``ack`` alert ``alert``, or ``seek`` a replay to mission time ``t`` [s]."""
 
     kind: str
     alert: Optional[int] = None
+    t: Optional[float] = None
 
 
 class BadMessageError(ValueError):
@@ -46,6 +51,11 @@ def parse_command(text) -> Command:
     kind = value.get("type")
     if kind not in COMMANDS:
         raise BadMessageError("unknown_type", f"type must be one of {', '.join(COMMANDS)}, got {kind!r}")
+    if kind == "seek":
+        t = value.get("t")
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
+            raise BadMessageError("bad_time", f"seek needs a finite number t [s], got {t!r}")
+        return Command(kind, t=float(t))
     if kind != "ack":
         return Command(kind)
     alert = value.get("id")
@@ -84,6 +94,7 @@ class Controls:
         self._lock = threading.Lock()
         self._paused = False
         self._acks: list = []
+        self._seek: Optional[float] = None
 
     @property
     def paused(self) -> bool:
@@ -100,6 +111,14 @@ class Controls:
                 self._paused = False
             elif command.kind == "ack":
                 self._acks.append(command.alert)
+            elif command.kind == "seek":
+                self._seek = command.t
+
+    def take_seek(self) -> Optional[float]:
+        """The newest seek asked for since the last call [s], or None."""
+        with self._lock:
+            seek, self._seek = self._seek, None
+        return seek
 
     def take_acks(self) -> list:
         """The alert ids acknowledged since the last call."""

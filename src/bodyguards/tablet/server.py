@@ -24,7 +24,7 @@ from bodyguards import core
 from bodyguards.tablet.access import Access
 from bodyguards.tablet.deltas import MapSync
 from bodyguards.tablet.outbox import Outbox
-from bodyguards.tablet.protocol import BadMessageError, Controls, Rejects, parse_command
+from bodyguards.tablet.protocol import LIVE_COMMANDS, BadMessageError, Controls, Rejects, parse_command
 
 STATIC_DIR = Path(__file__).with_name("static")
 
@@ -102,11 +102,13 @@ class TabletServer:
         access: who may connect.
         port: the port (0: any free one; see :attr:`url`).
         config: server settings.
+        commands: the command kinds this page may send (``protocol.LIVE_COMMANDS`` or ``REPLAY_COMMANDS``).
     """
 
     def __init__(self, hub: Hub, controls: Controls, access: Access, port: int,
-                 config: Optional[ServerConfig] = None):
+                 config: Optional[ServerConfig] = None, commands: frozenset = LIVE_COMMANDS):
         self.hub, self.controls, self.access, self.port = hub, controls, access, port
+        self.commands = commands
         self.config = config or ServerConfig()
         self.rejects = Rejects()
         self.connections = 0  # websockets opened since start
@@ -238,6 +240,9 @@ class TabletServer:
             command = parse_command(text)
         except BadMessageError as err:
             self._reject(client, err)
+            return
+        if command.kind not in self.commands:
+            self._reject(client, BadMessageError("not_here", f"{command.kind} means nothing on this page"))
             return
         self.controls.apply(command)
         client.outbox.put(json.dumps({"type": "done", "command": command.kind, "id": command.alert}))

@@ -143,7 +143,7 @@ class OperatorPicture:
         paused: whether the operator's own motion is paused.
         position: the operator's position [m].
         plan: its plan (safe path, temporary goal, estimate).
-        goal: the mission goal ``p_G`` [m].
+        goal: the mission goal ``p_G`` [m] (None: not known, as in a replay without its mission).
         adversaries: the adversaries it knows.
         map_version: ``Knowledge.version`` of its map.
     """
@@ -153,7 +153,7 @@ class OperatorPicture:
     paused: bool
     position: core.Point
     plan: Plan
-    goal: core.Point
+    goal: Optional[core.Point]
     adversaries: Sequence[core.Adversary]
     map_version: int
 
@@ -178,7 +178,7 @@ def state_message(picture: OperatorPicture, robots: RobotReports, log: EventLog,
         "operator": {"x": picture.position[0], "y": picture.position[1], "mode": plan.mode},
         "path": _points(plan.waypoints),
         "target": None if plan.target is None else list(plan.target),
-        "goal": list(picture.goal),
+        "goal": None if picture.goal is None else list(picture.goal),
         "estimate": estimate,
         "adversaries": [{"x": a.position[0], "y": a.position[1], "r": a.risk_range} for a in picture.adversaries],
         "robots": robots.as_json(picture.t),

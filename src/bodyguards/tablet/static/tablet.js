@@ -232,7 +232,7 @@ function draw() {
     });
     polyline([[s.operator.x, s.operator.y], ...s.path], GREEN, px(3));
     if (s.target) { const [tx, ty] = toScreen(...s.target); ctx.beginPath(); ctx.arc(tx, ty, px(9), 0, 2 * Math.PI); ctx.strokeStyle = GREEN; ctx.lineWidth = px(3); ctx.stroke(); }
-    star(s.goal[0], s.goal[1], px(13), GREEN);
+    if (s.goal) star(s.goal[0], s.goal[1], px(13), GREEN);
     dot(s.operator.x, s.operator.y, px(9), GREEN, "#000");
   }
   scaleBar(px);
@@ -254,16 +254,23 @@ function text(id, value) { document.getElementById(id).textContent = value; }
 
 function renderPanel() {
   const s = tablet.state;
-  const status = s.status === "running" ? (s.paused ? "paused" : "running") : s.status;
+  const live = s.status === "running" || s.status === "replay";
+  const status = live ? (s.paused ? `${s.status}: paused` : s.status) : s.status;
   text("mission-status", status);
   document.getElementById("mission-status").dataset.status = status;
   text("mission-time", `t = ${s.t.toFixed(1)} s`);
   text("estimate", s.estimate === null ? "–" : `${s.estimate.toFixed(1)} m`);
   text("pace", s.pace === null ? "as fast as it can" : `pace ×${s.pace}`);
   const pause = document.getElementById("pause");
-  pause.disabled = s.status !== "running";
+  pause.disabled = !live;
   pause.textContent = s.paused ? "Resume" : "Pause";
   pause.classList.toggle("paused", s.paused);
+  if (s.replay) {
+    document.getElementById("replay").classList.remove("hidden");
+    slider.min = s.replay.start; slider.max = s.replay.end;
+    if (!sliding) slider.value = s.t;
+    text("slider-start", `${s.replay.start.toFixed(0)} s`); text("slider-end", `${s.replay.end.toFixed(0)} s`);
+  }
   const rows = s.robots.map((r, i) => {
     const color = ROBOT_COLORS[robotIndex(r.name, i) % ROBOT_COLORS.length];
     const link = r.link ? "link up" : "<span class=down>link down</span>";
@@ -277,6 +284,10 @@ function renderPanel() {
     `<li>t=${e.t.toFixed(0)} s · ${escapeHtml(e.text)}</li>`).join("");
   text("footer", `${s.method || ""} · map v${s.map_version} · ${tablet.connects} connection(s)`);
 }
+const slider = document.getElementById("slider");
+let sliding = false;
+slider.addEventListener("input", () => { sliding = true; });
+slider.addEventListener("change", () => { sliding = false; send({ type: "seek", t: Number(slider.value) }); });
 document.getElementById("alerts").addEventListener("click", (e) => {
   const id = e.target.dataset && e.target.dataset.ack;
   if (id !== undefined) send({ type: "ack", id: Number(id) });
