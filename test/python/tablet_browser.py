@@ -42,11 +42,16 @@ def free_port() -> int:
 
 def start_mission(mission: str, port: int, pace: float, out: Path, extra: tuple = ()) -> subprocess.Popen:
     """``bodyguards run MISSION --serve 127.0.0.1:PORT --pace PACE`` in the background, once it serves."""
-    cmd = [sys.executable, "-m", "bodyguards.cli", "run", str(ROOT / mission), "--serve", f"127.0.0.1:{port}",
-           "--pace", str(pace), "--out", str(out), *extra]
+    return start_serving(["run", str(ROOT / mission), "--serve", f"127.0.0.1:{port}", "--pace", str(pace),
+                          "--out", str(out), *extra])
+
+
+def start_serving(arguments: list) -> subprocess.Popen:
+    """``bodyguards ARGUMENTS...`` in the background, once it prints that it serves the tablet."""
+    cmd = [sys.executable, "-m", "bodyguards.cli", *arguments]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
     for line in proc.stdout:
-        if line.startswith("tablet: serving"):
+        if line.startswith(("tablet: serving", "tablet: replaying")):
             return proc
     proc.wait()
     raise RuntimeError(f"{' '.join(cmd)} did not start serving (exit {proc.returncode})")

@@ -20,6 +20,7 @@ from tablet_browser import (
     page_state,
     requested_hosts,
     start_mission,
+    start_serving,
     wait_for,
 )
 
@@ -118,3 +119,36 @@ def test_the_page_follows_the_mission_and_survives_a_server_restart(page):
 
     hosts = requested_hosts(driver)
     assert hosts and set(hosts) == {"127.0.0.1"}, hosts  # nothing left localhost
+
+
+def test_the_same_page_replays_a_recorded_bag_with_a_time_slider(tmp_path):
+    from bodyguards import cli
+
+    assert cli.main(["run", MISSION, "--bag", "--out", str(tmp_path / "run")]) == 0
+    port = free_port()
+    proc = start_serving(["replay", str(tmp_path / "run" / "mission.bag"), "--serve", f"127.0.0.1:{port}",
+                          "--speed", "4", "--mission", MISSION])
+    driver = browser(tmp_path / "profile")
+    try:
+        driver.get(f"http://127.0.0.1:{port}/")
+        first = wait_for("the replay's state", lambda: page_state(driver))
+        assert first["status"] == "replay" and first["goal"] is not None
+        wait_for("the map", lambda: map_pixels(driver)["safe"] > 500)
+        slider = driver.find_element("id", "slider")
+        assert slider.is_displayed()
+        wait_for("playback moving on", lambda: page_state(driver)["t"] > first["t"] + 4.0)
+        driver.find_element("id", "pause").click()
+        wait_for("playback paused", lambda: page_state(driver)["paused"])
+        driver.execute_script("const s = document.getElementById('slider'); s.value = 20; "
+                              "s.dispatchEvent(new Event('change'));")
+        at = wait_for("the seek", lambda: (s := page_state(driver))["t"] == 20.0 and s)
+        assert at["paused"] and at["event_count"] >= 1
+        driver.execute_script("const s = document.getElementById('slider'); s.value = 1; "
+                              "s.dispatchEvent(new Event('change'));")
+        back = wait_for("the seek back", lambda: (s := page_state(driver))["t"] == 1.0 and s)
+        assert back["event_count"] <= at["event_count"]
+        assert set(requested_hosts(driver)) == {"127.0.0.1"}
+    finally:
+        driver.quit()
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=30)
