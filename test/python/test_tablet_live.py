@@ -50,6 +50,7 @@ def test_published_state_and_map_are_the_operators_knowledge():
     assert state["t"] == sim.t and (state["operator"]["x"], state["operator"]["y"]) == sim.operator.view.position
     assert {r["name"] for r in state["robots"]} == {r.view.name for r in sim.robots}
     assert len(state["adversaries"]) == len(sim.operator.view.knowledge.adversaries)
+    assert sim.estimates and state["estimate"] == sim.estimates[-1][1]  # what the operator last estimated
     assert sum(slept) == pytest.approx(sim.t / 2.0)  # paced at twice real time, on the injected clock
 
 

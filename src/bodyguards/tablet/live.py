@@ -9,6 +9,7 @@ that the mission runs at ``pace`` times real time.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -89,7 +90,10 @@ class SimTablet:
     def state(self, sim) -> dict:
         """The state message for the simulation as it is."""
         view = sim.operator.view
-        picture = OperatorPicture(sim.t, sim.status or "running", sim.operator_held, view.position, view.plan,
+        # The engine keeps a plan's estimate only in sim.estimates (walking rebuilds the plan without it).
+        estimate = sim.estimates[-1][1] if sim.estimates else None
+        plan = dataclasses.replace(view.plan, estimate=estimate)
+        picture = OperatorPicture(sim.t, sim.status or "running", sim.operator_held, view.position, plan,
                                   sim.params.goal, view.knowledge.adversary_list(), view.knowledge.version)
         return state_message(picture, self.robots, self.log, {"pace": _json_pace(self.pacer.pace),
                                                               "method": sim.strategy.name})

@@ -240,5 +240,7 @@ def main(args) -> int:
             session.advance(now - last)
             last = now
             time.sleep(tick)
+    stats = session.server.stats()
     session.close()
+    print(f"tablet: {stats['connections']} connections, rejected {stats['rejected'] or 'nothing'}")
     return 0
