@@ -116,39 +116,39 @@ def test_cells_round_trip_and_bad_payloads_are_refused():
 
 def test_first_message_is_full_then_only_the_changed_window_and_nothing_when_unchanged():
     grid = ascii_grid(["." * 40] * 30)
-    sync = MapSync(grid)
+    sync = MapSync()
     layers = np.zeros(grid.shape, np.uint8)
-    first = sync.message(layers, 1)
+    first = sync.message(layers, 1, grid)
     assert first["full"] and (first["w"], first["h"]) == (40, 30)
     held = apply_map_message(None, first)
     changed = layers.copy()
     changed[5, 7] = 3
     changed[8, 12] = 5
-    delta = sync.message(changed, 2)
+    delta = sync.message(changed, 2, grid)
     assert not delta["full"] and (delta["x0"], delta["y0"], delta["w"], delta["h"]) == (7, 5, 6, 4)
     held = apply_map_message(held, delta)
     assert (held == changed).all()
-    assert sync.message(changed, 3) is None and sync.version == 3
+    assert sync.message(changed, 3, grid) is None and sync.version == 3
     assert len(json.dumps(delta)) < len(json.dumps(first))
 
 
 def test_a_client_that_missed_updates_gets_one_delta_covering_all_of_them():
     grid = ascii_grid(["." * 20] * 20)
-    sync = MapSync(grid)
-    held = apply_map_message(None, sync.message(np.zeros(grid.shape, np.uint8), 0))
+    sync = MapSync()
+    held = apply_map_message(None, sync.message(np.zeros(grid.shape, np.uint8), 0, grid))
     current = np.zeros(grid.shape, np.uint8)
     for v in range(1, 6):  # versions the client never saw
         current = current.copy()
         current[v, 2 * v] = v
-    held = apply_map_message(held, sync.message(current, 5))
+    held = apply_map_message(held, sync.message(current, 5, grid))
     assert (held == current).all()
 
 
 def test_a_delta_without_a_full_frame_or_outside_the_map_is_refused():
     grid = ascii_grid(["...."] * 3)
-    sync = MapSync(grid)
-    sync.message(np.zeros(grid.shape, np.uint8), 0)
-    delta = sync.message(np.ones(grid.shape, np.uint8), 1)
+    sync = MapSync()
+    sync.message(np.zeros(grid.shape, np.uint8), 0, grid)
+    delta = sync.message(np.ones(grid.shape, np.uint8), 1, grid)
     with pytest.raises(ValueError, match="full frame"):
         apply_map_message(None, delta)
     with pytest.raises(ValueError, match="outside"):

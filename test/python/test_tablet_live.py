@@ -42,7 +42,7 @@ def test_published_state_and_map_are_the_operators_knowledge():
     _step(sim, tablet, 40)
     _, text = hub.state()
     state = json.loads(text)
-    layers, version = hub.map()
+    layers, version, _ = hub.map()
     assert version == sim.operator.view.knowledge.version == state["map_version"]
     assert (layers == snapshot.map_layers(sim.operator.view.knowledge)).all()
     known = sim.operator.view.knowledge.grid.data >= 0

@@ -48,6 +48,7 @@ class OperatorNodeParams:
     runtime: RuntimeConfig
     limits: PacketLimits
     diagnostics_period: float
+    tablet: str = ""  # "[HOST:]PORT" of the tablet page; "" serves none
 
 
 def read_params() -> OperatorNodeParams:
@@ -62,6 +63,7 @@ def read_params() -> OperatorNodeParams:
         runtime=params.read_config(RuntimeConfig, ("packet_period", "contact_timeout")),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
+        tablet=params.get("tablet", "", str),
     )
 
 
@@ -95,9 +97,32 @@ class OperatorNode:
         self.mender = Mender()  # packets_in must never go unheard
         self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
+        self.tablet = self._start_tablet(p.tablet, local.robots, p.runtime.contact_timeout)
+        self._paused = False
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
                       *local.goal)
+
+    def _start_tablet(self, address: str, robots: int, contact_timeout: float):
+        """The tablet page on ``address`` (README: The operator's tablet), or None when ``~tablet`` is empty."""
+        if not address:
+            return None
+        import os
+
+        from bodyguards.agent.names import robot_name
+        from bodyguards.tablet.access import KEY_ENV, parse_address
+        from bodyguards.tablet.runtime_side import RuntimeTablet
+
+        try:
+            host, port = parse_address(address)
+            tablet = RuntimeTablet(host, port, [robot_name(i) for i in range(robots)], self.safety_params,
+                                   os.environ.get(KEY_ENV), event_gap=contact_timeout)
+            url = tablet.start()
+        except (ValueError, OSError) as err:
+            raise params.ParamError(f"~tablet {address!r}: {err}") from None
+        rospy.on_shutdown(tablet.close)
+        rospy.loginfo("operator: tablet page at %s", url)
+        return tablet
 
     def on_pose(self, msg: PoseStamped) -> None:
         """Where the operator is (the tablet's localisation, or the sim node)."""
@@ -118,6 +143,8 @@ class OperatorNode:
     def _deliver(self, packet, now: float) -> None:
         with self.lock:
             self.runtime.receive(packet, now)
+            if self.tablet is not None:
+                self.tablet.heard(now, packet)
 
     def tick(self, event=None) -> None:
         """One turn: plan when due, publish, send."""
@@ -133,8 +160,11 @@ class OperatorNode:
                 self._version = view.knowledge.version
                 self._publish_maps(t)  # before the path that may lead into the new space
             new_plan = self.runtime.plan(t)
-            if new_plan is not None:
+            held = self._hold_changed()
+            if self.runtime.view is not None and (held or (new_plan is not None and not self._paused)):
                 self._publish_plan(t)
+            if self.tablet is not None and self.runtime.view is not None:
+                self.tablet.publish(t, self.runtime.view, self.runtime.contacts(t))
             if view is not None:
                 self.pub_markers.publish(self._markers(t))
             packet = self.runtime.outgoing(t)
@@ -154,10 +184,18 @@ class OperatorNode:
         zones[safe.risk.astype(bool)] = 100
         self.pub_zones.publish(convert.grid_msg(knowledge.grid, frame, t, zones))
 
+    def _hold_changed(self) -> bool:
+        """Whether the tablet's pause changed since the last tick (then the path goes out again)."""
+        paused = self.tablet is not None and self.tablet.paused
+        changed, self._paused = paused != self._paused, paused
+        return changed
+
     def _publish_plan(self, t: float) -> None:
         plan = self.runtime.view.plan
         frame = self.p.map_frame
-        self.pub_path.publish(convert.path_msg(plan.waypoints, frame, t))
+        # Paused from the tablet: an empty safe path, so the operator stands where it is (it only
+        # ever stops: the plan itself, and what robots are told of it, stay as planned).
+        self.pub_path.publish(convert.path_msg(() if self._paused else plan.waypoints, frame, t))
         self.pub_mode.publish(String(plan.mode))
         if plan.target is not None:
             goal = PointStamped(point=convert.point_msg(plan.target))

@@ -40,24 +40,19 @@ def decode_cells(text: str, shape: Tuple[int, int]) -> np.ndarray:
 
 
 class MapSync:
-    """One client's copy of the map: what to send it next.
+    """One client's copy of the map: what to send it next."""
 
-    Args:
-        grid: the map's geometry (resolution, origin), sent with full frames.
-    """
-
-    def __init__(self, grid: core.GridMap):
-        self._geometry = {"resolution": grid.resolution, "origin": [grid.origin[0], grid.origin[1]],
-                          "width": grid.width, "height": grid.height}
+    def __init__(self) -> None:
         self._sent: Optional[np.ndarray] = None
         self.version = -1
 
-    def message(self, layers: np.ndarray, version: int) -> Optional[dict]:
+    def message(self, layers: np.ndarray, version: int, grid: core.GridMap) -> Optional[dict]:
         """The ``map`` message that brings the client from what it has to ``layers``; None if nothing changed.
 
         Args:
             layers: the current layer codes (see :func:`bodyguards.tablet.snapshot.map_layers`).
             version: their version (the operator's ``Knowledge.version``).
+            grid: the map's geometry (resolution, origin), sent with every message.
         """
         if self._sent is not None and self._sent.shape == layers.shape:
             changed = self._sent != layers
@@ -75,7 +70,9 @@ class MapSync:
         window = layers[y0:y1, x0:x1]
         self._sent = layers.copy()
         self.version = version
-        return {"type": "map", "full": full, "version": version, **self._geometry,
+        geometry = {"resolution": grid.resolution, "origin": [grid.origin[0], grid.origin[1]],
+                    "width": grid.width, "height": grid.height}
+        return {"type": "map", "full": full, "version": version, **geometry,
                 "x0": x0, "y0": y0, "w": x1 - x0, "h": y1 - y0, "cells": encode_cells(window)}
 
 

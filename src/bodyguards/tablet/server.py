@@ -58,8 +58,8 @@ class ServerConfig:
 class Hub:
     """The newest state and map, handed from the mission's thread to the server's."""
 
-    def __init__(self, grid: core.GridMap):
-        self.grid = grid
+    def __init__(self, grid: Optional[core.GridMap] = None):
+        self._grid = grid
         self._lock = threading.Lock()
         self._state: Optional[str] = None
         self._seq = 0
@@ -72,10 +72,15 @@ class Hub:
         with self._lock:
             self._state, self._seq = text, self._seq + 1
 
-    def publish_map(self, layers: np.ndarray, version: int) -> None:
-        """The newest map layers; the hub keeps the array, so pass one that is not changed later."""
+    def publish_map(self, layers: np.ndarray, version: int, grid: Optional[core.GridMap] = None) -> None:
+        """The newest map layers; the hub keeps the array, so pass one that is not changed later.
+
+        ``grid``: the map's geometry, if it is new (a runtime knows it only from the first map).
+        """
         with self._lock:
             self._layers, self._version = layers, version
+            if grid is not None:
+                self._grid = grid
 
     def state(self):
         """(sequence number, newest state text or None)."""
@@ -83,9 +88,9 @@ class Hub:
             return self._seq, self._state
 
     def map(self):
-        """(newest layers or None, their version)."""
+        """(newest layers or None, their version, the map's geometry or None)."""
         with self._lock:
-            return self._layers, self._version
+            return self._layers, self._version, self._grid
 
 
 class _Client:
@@ -213,7 +218,7 @@ class TabletServer:
             return web.Response(status=503, text="503: too many tablets connected\n")
         ws = web.WebSocketResponse(heartbeat=self.config.heartbeat, max_msg_size=self.config.max_message)
         await ws.prepare(request)
-        client = _Client(ws, Outbox(self.config.outbox_limit), MapSync(self.hub.grid))
+        client = _Client(ws, Outbox(self.config.outbox_limit), MapSync())
         self.clients.add(client)
         self.connections += 1
         _, state = self.hub.state()
@@ -256,9 +261,9 @@ class TabletServer:
         try:
             while not client.outbox.closed:
                 await client.outbox.wait()
-                layers, version = self.hub.map()
-                if layers is not None and version != client.sync.version:
-                    message = client.sync.message(layers, version)
+                layers, version, grid = self.hub.map()
+                if layers is not None and grid is not None and version != client.sync.version:
+                    message = client.sync.message(layers, version, grid)
                     if message is not None:
                         await client.ws.send_str(json.dumps(message))
                 while (text := client.outbox.take()) is not None:
@@ -275,7 +280,7 @@ class TabletServer:
         while True:
             await asyncio.sleep(period)
             seq, state = self.hub.state()
-            _, version = self.hub.map()
+            _, version, _ = self.hub.map()
             for client in list(self.clients):
                 if seq != last_seq and state is not None:
                     client.outbox.put(state)

@@ -260,7 +260,7 @@ function renderPanel() {
   document.getElementById("mission-status").dataset.status = status;
   text("mission-time", `t = ${s.t.toFixed(1)} s`);
   text("estimate", s.estimate === null ? "–" : `${s.estimate.toFixed(1)} m`);
-  text("pace", s.pace === null ? "as fast as it can" : `pace ×${s.pace}`);
+  text("pace", s.pace === undefined ? "" : s.pace === null ? "as fast as it can" : `pace ×${s.pace}`);
   const pause = document.getElementById("pause");
   pause.disabled = !live;
   pause.textContent = s.paused ? "Resume" : "Pause";
