@@ -21,10 +21,8 @@ from bodyguards import core
 from bodyguards.agent.strategy_api import MissionParams, Plan
 from bodyguards.graph.agent import AgentRuntime
 from bodyguards.ros import marker_rules, markers
-from bodyguards.sim.command import METHODS
 from bodyguards.sim.engine import SimConfig
 from bodyguards.sim.runner import build_simulation
-from bodyguards.sim.strategy_api import MissionParams, Plan
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.strategy.registry import METHODS
 from bodyguards.world.faults import FaultSpec, RobotFailure

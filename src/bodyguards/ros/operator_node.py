@@ -48,7 +48,7 @@ class OperatorNodeParams:
     runtime: RuntimeConfig
     limits: PacketLimits
     diagnostics_period: float
-    tablet: str = ""  # "[HOST:]PORT" of the tablet page; "" serves none
+    tablet: str  # "[HOST:]PORT" of the tablet page; "" serves none
 
 
 def read_params() -> OperatorNodeParams:
@@ -80,6 +80,9 @@ class OperatorNode:
         self.safety_params = getattr(strategy, "operator_params", OperatorParams())
         self.lock = threading.Lock()
         self._version = -1
+        # Before any subscriber: packet callbacks hand packets to the tablet.
+        self.tablet = self._start_tablet(p.tablet, local.robots, p.runtime.contact_timeout)
+        self._paused = False
         latched = {"queue_size": 1, "latch": True}
         self.pub_map = rospy.Publisher("map", OccupancyGrid, **latched)
         self.pub_safe = rospy.Publisher("safe_map", OccupancyGrid, **latched)
@@ -97,8 +100,6 @@ class OperatorNode:
         self.mender = Mender()  # packets_in must never go unheard
         self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
-        self.tablet = self._start_tablet(p.tablet, local.robots, p.runtime.contact_timeout)
-        self._paused = False
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
                       *local.goal)
