@@ -40,16 +40,21 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def start_mission(mission: str, port: int, pace: float, out: Path, extra: tuple = ()) -> subprocess.Popen:
+def start_mission(mission: str, port: int, pace: float, out: Path, extra: tuple = (),
+                  env: Optional[dict] = None) -> subprocess.Popen:
     """``bodyguards run MISSION --serve 127.0.0.1:PORT --pace PACE`` in the background, once it serves."""
     return start_serving(["run", str(ROOT / mission), "--serve", f"127.0.0.1:{port}", "--pace", str(pace),
-                          "--out", str(out), *extra])
+                          "--out", str(out), *extra], env)
 
 
-def start_serving(arguments: list) -> subprocess.Popen:
-    """``bodyguards ARGUMENTS...`` in the background, once it prints that it serves the tablet."""
+def start_serving(arguments: list, env: Optional[dict] = None) -> subprocess.Popen:
+    """``bodyguards ARGUMENTS...`` in the background, once it prints that it serves the tablet.
+
+    ``env``: variables added to this process's environment.
+    """
     cmd = [sys.executable, "-m", "bodyguards.cli", *arguments]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT,
+                            env={**os.environ, **(env or {})})
     for line in proc.stdout:
         if line.startswith(("tablet: serving", "tablet: replaying")):
             return proc

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import signal
 import socket
 import threading
 
@@ -201,3 +202,47 @@ def test_a_client_that_never_reads_loses_old_messages_and_never_blocks_publishin
         assert len(client.outbox) <= 4
     finally:
         stuck.close()
+
+
+def test_a_state_with_nan_is_not_sent_and_the_previous_one_stays():
+    hub = Hub()
+    hub.publish_state({"type": "state", "t": 1.0})
+    seq, before = hub.state()
+    hub.publish_state({"type": "state", "t": float("nan")})
+    assert hub.state() == (seq, before) and hub.unsendable == 1
+
+
+def test_a_served_mission_goes_on_through_bad_keys_bad_messages_and_a_reconnect_storm(tmp_path):
+    from tablet_browser import free_port, start_mission
+
+    port = free_port()
+    proc = start_mission("worlds/tiny_rooms.yaml", port, 3.0, tmp_path, env={"BODYGUARDS_TABLET_KEY": "k3y"})
+    url = f"http://127.0.0.1:{port}/"
+
+    async def abuse():
+        async with aiohttp.ClientSession() as session:
+            for query in ("", "?key=wrong"):
+                with pytest.raises(aiohttp.WSServerHandshakeError):
+                    await session.ws_connect(url + "ws" + query)
+            async with session.ws_connect(url + "ws?key=k3y") as ws:
+                for bad in ("{", "[]", '{"type": "goto"}', "x" * 3000):
+                    await ws.send_str(bad)
+                    await _first(ws, "error")
+                first = await _first(ws, "state")
+            for _ in range(1000):
+                ws = await session.ws_connect(url + "ws?key=k3y")
+                await ws.close()
+            async with session.ws_connect(url + "ws?key=k3y") as ws:
+                while (state := await _first(ws, "state", timeout=30.0))["status"] == "running":
+                    pass
+            return first, state
+
+    try:
+        first, last = asyncio.run(abuse())
+        assert last["status"] == "reached" and last["t"] > first["t"]
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        out, _ = proc.communicate(timeout=30)
+    assert proc.returncode == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["status"] == "reached"
+    assert "rejected {'bad_key': 2, 'not_json': 1, 'not_object': 1, 'unknown_type': 1, 'too_long': 1}" in out

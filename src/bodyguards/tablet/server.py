@@ -65,10 +65,19 @@ class Hub:
         self._seq = 0
         self._layers: Optional[np.ndarray] = None
         self._version = -1
+        self.unsendable = 0  # state messages refused for holding NaN or infinity (the page's JSON has none)
 
     def publish_state(self, message: dict) -> None:
-        """The newest state message (serialised here, once for every client)."""
-        text = json.dumps(message, allow_nan=False)
+        """The newest state message (serialised here, once for every client).
+
+        One that holds NaN or infinity is counted in :attr:`unsendable` and not sent: the
+        clients keep the previous state, and the mission goes on.
+        """
+        try:
+            text = json.dumps(message, allow_nan=False)
+        except ValueError:
+            self.unsendable += 1
+            return
         with self._lock:
             self._state, self._seq = text, self._seq + 1
 
