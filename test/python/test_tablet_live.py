@@ -97,3 +97,26 @@ def test_an_unpaced_run_never_sleeps_and_ends_as_without_the_tablet():
     assert not slept
     assert sim.status == plain.status and sim.t == plain.t
     assert np.allclose(sim.operator.view.position, plain.operator.view.position)
+
+
+def test_serve_refuses_bad_settings_with_a_clear_error(tmp_path, capsys, monkeypatch):
+    import socket
+
+    from bodyguards import cli
+
+    mission = str(WORLDS / "tiny_rooms.yaml")
+    monkeypatch.delenv("BODYGUARDS_TABLET_KEY", raising=False)
+    assert cli.main(["run", mission, "--out", str(tmp_path), "--pace", "2"]) == 1
+    assert "--pace: needs --serve" in capsys.readouterr().err
+    assert cli.main(["run", mission, "--out", str(tmp_path), "--serve", "0.0.0.0:0"]) == 1
+    assert "needs the mission's shared key" in capsys.readouterr().err
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert cli.main(["run", mission, "--out", str(tmp_path), "--serve", f"127.0.0.1:{port}"]) == 1
+    assert f"--serve 127.0.0.1:{port}" in capsys.readouterr().err
+    for bad in (["--serve", "127.0.0.1:http"], ["--serve", "70000"], ["--serve", "9", "--pace", "0"]):
+        with pytest.raises(SystemExit):
+            cli.main(["run", mission, "--out", str(tmp_path), *bad])
+    assert not (tmp_path / "summary.json").exists()  # nothing ran
