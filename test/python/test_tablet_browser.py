@@ -127,10 +127,12 @@ def test_the_same_page_replays_a_recorded_bag_with_a_time_slider(tmp_path):
     assert cli.main(["run", MISSION, "--bag", "--out", str(tmp_path / "run")]) == 0
     port = free_port()
     proc = start_serving(["replay", str(tmp_path / "run" / "mission.bag"), "--serve", f"127.0.0.1:{port}",
-                          "--speed", "4", "--mission", MISSION])
+                          "--speed", "4", "--mission", MISSION], env={"BODYGUARDS_TABLET_KEY": "k3y"})
     driver = browser(tmp_path / "profile")
     try:
-        driver.get(f"http://127.0.0.1:{port}/")
+        driver.get(f"http://127.0.0.1:{port}/?key=wrong")
+        assert "403" in driver.find_element("tag name", "body").text  # a key set: required, also on localhost
+        driver.get(f"http://127.0.0.1:{port}/?key=k3y")  # the page passes it on to its websocket
         first = wait_for("the replay's state", lambda: page_state(driver))
         assert first["status"] == "replay" and first["goal"] is not None
         wait_for("the map", lambda: map_pixels(driver)["safe"] > 500)
