@@ -15,6 +15,7 @@ setup(
             "bodyguards.ros",
             "bodyguards.sim",
             "bodyguards.strategy",
+            "bodyguards.strategy.baselines",
             "bodyguards.tablet",
             "bodyguards.viz",
             "bodyguards.world",
