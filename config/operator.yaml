@@ -1,5 +1,5 @@
-# operator_node: the operator's tablet (README: operator_node).
+# operator_node: the operator's tablet (docs/ros.md: operator_node).
 # Every parameter defaults in the node itself (its read_params, or the config dataclass it fills);
-# README: operator_node lists them with types, defaults and units. Set here only what differs for a
+# docs/ros.md: operator_node lists them with types, defaults and units. Set here only what differs for a
 # site, e.g.
 #   tick: 0.25

@@ -1,5 +1,5 @@
-# robot_node: one robot's planner (README: robot_node).
+# robot_node: one robot's planner (docs/ros.md: robot_node).
 # Every parameter defaults in the node itself (its read_params, or the config dataclass it fills);
-# README: robot_node lists them with types, defaults and units. Set here only what differs for a
+# docs/ros.md: robot_node lists them with types, defaults and units. Set here only what differs for a
 # site, e.g.
 #   tick: 0.25

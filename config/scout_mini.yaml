@@ -1,5 +1,5 @@
 # AgileX Scout-mini: what the navigator (navigator_node), stage_sim and, on a real robot,
-# move_base need to know about the base (README: "Stage-style platform").
+# move_base need to know about the base (docs/ros.md: "Stage-style platform").
 # Body 612 mm x 580 mm x 245 mm, four-wheel differential (skid) steering, top speed 3 m/s
 # (Weston Robot's Scout Mini specification; AgileX quotes 10 km/h). The limits below are the
 # paper's mission limits (Sec. VI-A: 0.8 m/s, 1.5 rad/s), well inside the base's own.

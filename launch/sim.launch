@@ -26,7 +26,7 @@
   <arg name="fail" default="" doc="robots that fail, e.g. '1@100 2@300' (ROBOT@TIME [s]): they stop and fall silent; empty: the mission's faults"/>
   <arg name="packet_loss" default="-1" doc="probability that one delivery attempt is lost, retried while in range; negative: the mission's"/>
   <arg name="pose_noise" default="-1" doc="bound of each robot's pose error on its map [m] (stage: its odometry drifts); negative: the mission's"/>
-  <arg name="tablet" default="false" doc="operator_node serves the operator's tablet page (README: The operator's tablet)"/>
+  <arg name="tablet" default="false" doc="operator_node serves the operator's tablet page (docs/tablet.md)"/>
   <arg name="tablet_address" default="127.0.0.1:8090" doc="with tablet: [HOST:]PORT of the page; another host than localhost needs BODYGUARDS_TABLET_KEY in the environment"/>
   <arg name="stage" value="$(eval arg('platform') == 'stage')"/>
 

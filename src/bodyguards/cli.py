@@ -88,7 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")
-    tablet = run.add_argument_group("the operator's tablet (a live web page; README: The operator's tablet)")
+    tablet = run.add_argument_group("the operator's tablet (a live web page; docs/tablet.md)")
     tablet.add_argument("--serve", type=_address, default=None, metavar="[HOST:]PORT",
                         help="serve the page while the mission runs, then until Ctrl-C (HOST default 127.0.0.1; "
                              "another address needs BODYGUARDS_TABLET_KEY)")

@@ -48,7 +48,7 @@ from bodyguards.ros.mending import Mender
 
 @dataclass(frozen=True)
 class RelayParams:
-    """The node's parameters (README: comm_relay)."""
+    """The node's parameters (docs/ros.md: comm_relay)."""
 
     mode: str
     agents: List[str]

@@ -1,6 +1,6 @@
 """Messages <-> the graph's ROS-free types (:mod:`bodyguards.graph`).
 
-Conventions on the wire (also in the README):
+Conventions on the wire (also in docs/ros.md):
 
 - ``InfoPacket.map`` is the sender's map as it is; ``InfoPacket.cleared`` holds one byte per
   map cell, 1 where the sender checked the cell for adversaries (empty: none checked). A map of 0 x 0 cells means

@@ -9,7 +9,7 @@ when the map changed, and serves ``dynamic_map``, as gmapping does. Odometry is 
 exact (no scan matching), so ``map -> odom`` is the identity, published once on
 ``/tf_static``. With ``~lattice_frame`` (simulation: ``world``) the cells lie on that frame's
 lattice, the ground truth's, so the map's walls are the truth's cells rather than straddling
-two of them. README: "Stage-style platform".
+two of them. docs/ros.md: "Stage-style platform".
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ LATTICE_TIMEOUT_S = 10.0  # [s wall] waiting for ~lattice_frame on tf
 
 @dataclass(frozen=True)
 class MapperParams:
-    """The node's parameters (README: mapper_node)."""
+    """The node's parameters (docs/ros.md: mapper_node)."""
 
     map_frame: str
     odom_frame: str

@@ -10,7 +10,7 @@ speed and turn-rate limits, publishing ``cmd_vel``; the robot's pose comes from 
 replanned as the map grows; a stuck robot backs up and plans again (``max_recoveries``
 times per goal); a goal ends succeeded, preempted (cancel or a newer goal), or aborted with
 the reason as the result text: no path for ``planner_patience``, the robot stuck, an
-unknown goal frame or no pose. README: "Stage-style platform".
+unknown goal frame or no pose. docs/ros.md: "Stage-style platform".
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ Point = Tuple[float, float]
 
 @dataclass(frozen=True)
 class NavigatorParams:
-    """The node's parameters (README: navigator_node)."""
+    """The node's parameters (docs/ros.md: navigator_node)."""
 
     global_frame: str
     base_frame: str

@@ -37,7 +37,7 @@ from bodyguards.strategy.registry import METHODS
 
 @dataclass(frozen=True)
 class OperatorNodeParams:
-    """The node's parameters (README: operator_node)."""
+    """The node's parameters (docs/ros.md: operator_node)."""
 
     map_frame: str
     world_frame: str
@@ -105,7 +105,7 @@ class OperatorNode:
                       *local.goal)
 
     def _start_tablet(self, address: str, robots: int, contact_timeout: float):
-        """The tablet page on ``address`` (README: The operator's tablet), or None when ``~tablet`` is empty."""
+        """The tablet page on ``address`` (docs/tablet.md), or None when ``~tablet`` is empty."""
         if not address:
             return None
         import os

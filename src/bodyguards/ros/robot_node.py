@@ -42,7 +42,7 @@ from bodyguards.strategy.registry import METHODS
 
 @dataclass(frozen=True)
 class RobotNodeParams:
-    """The node's parameters (README: robot_node)."""
+    """The node's parameters (docs/ros.md: robot_node)."""
 
     name: str
     map_frame: str

@@ -1,4 +1,4 @@
-"""sim_node's parameters (README: sim_node), read and checked in one place."""
+"""sim_node's parameters (docs/ros.md: sim_node), read and checked in one place."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ PLATFORMS = ("kinematic", "stage")
 
 @dataclass(frozen=True)
 class SimNodeParams:
-    """The node's parameters (README: sim_node)."""
+    """The node's parameters (docs/ros.md: sim_node)."""
 
     mission: str
     worlds_dir: str

@@ -7,7 +7,7 @@ From the outside it looks like ``stage_ros``: per robot ``robot_<i>/base_scan``
 ``/clock`` at ``rate`` times real time; it drives each robot from ``robot_<i>/cmd_vel``
 (``geometry_msgs/Twist``) with differential-drive kinematics within its limits, stopping
 it when its footprint would enter an obstacle. It also places each robot's map frame in
-the world frame at its start pose (the known initial poses map merging uses). README:
+the world frame at its start pose (the known initial poses map merging uses). docs/ros.md:
 "Stage-style platform".
 
 Faults: with ``~pose_noise`` each robot's odometry drifts from its true pose by the embedded
@@ -47,7 +47,7 @@ from bodyguards.world.faults import FaultSpec
 
 @dataclass(frozen=True)
 class StageParams:
-    """The node's parameters (README: stage_sim)."""
+    """The node's parameters (docs/ros.md: stage_sim)."""
 
     mission: str
     worlds_dir: str

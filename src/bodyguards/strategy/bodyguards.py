@@ -15,7 +15,7 @@ class BodyGuardsStrategy:
 
     Robots that meet exchange maps, adversaries and plans whenever ``eq:com`` holds. Planned
     ring meetings (``subsubsec:ring``) are ``RobotParams.ring`` (``--method bodyguards-ring``),
-    off by default: as measured (README), they do not yet pay.
+    off by default: as measured (docs/strategy.md), they do not yet pay.
     """
 
     name = "bodyguards"

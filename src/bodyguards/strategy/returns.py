@@ -8,7 +8,7 @@ objective is the operator's estimated arrival time at the target ``p_G`` once it
 robot's map and adversaries (``chi`` of ``def:via-distance`` on ``M-bar'_h``, via the
 temporary goal ``p'_g`` of ``subeq:p_g``).
 
-Not returning is priced as what it is (an extension, see the README): the operator walks to its
+Not returning is priced as what it is (an extension, E2 in docs/strategy.md): the operator walks to its
 temporary goal and waits there (``subeq:com-time``) until the robot has finished its plan and
 come back; that is the candidate ``p'_r`` = the plan's last waypoint, ``p_com = p_g-hat``. So the
 choice is *when* to leave the plan. Candidates within ``margin`` of the best count as equally
