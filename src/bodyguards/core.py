@@ -28,6 +28,20 @@ from bodyguards.grid_map import (  # noqa: F401  (re-exported: core.GridMap, cor
     as_points,
     checked_mask,
 )
+from bodyguards.memo import Memo, array_key
+
+# Exact reuse of results on equal inputs (bodyguards.memo): planning asks the same often.
+_FRONTIERS = Memo("frontiers")
+_DISTANCE_FIELD = Memo("distance_field")
+_ASTAR = Memo("astar")
+_SAFE_MAP = Memo("safe_map")
+_RISK_REGIONS = Memo("risk_regions")
+_SIMPLIFY = Memo("simplify_path")
+
+
+def grid_key(grid: GridMap) -> tuple:
+    """A hashable stand-in for ``grid``'s cells and geometry (a :class:`~bodyguards.memo.Memo` key)."""
+    return (array_key(grid.data), grid.resolution, grid.origin, grid.occupied_threshold)
 
 
 def frontier_mask(grid: GridMap, ignore_border: bool = False) -> np.ndarray:
@@ -43,6 +57,11 @@ def frontiers(grid: GridMap, min_cluster_size: int = 1, ignore_border: bool = Fa
         min_cluster_size: smaller clusters are dropped [cells].
         ignore_border: never use cells on the grid's outermost rows/columns.
     """
+    key = (grid_key(grid), int(min_cluster_size), bool(ignore_border))
+    return list(_FRONTIERS.get(key, lambda: _frontiers(grid, min_cluster_size, ignore_border)))
+
+
+def _frontiers(grid: GridMap, min_cluster_size: int, ignore_border: bool) -> tuple[Frontier, ...]:
     out = []
     width = grid.width
     for idx, cx, cy, rx, ry in _core.find_frontiers(grid._grid, int(min_cluster_size), bool(ignore_border)):
@@ -52,8 +71,9 @@ def frontiers(grid: GridMap, min_cluster_size: int = 1, ignore_border: bool = Fa
             grid.origin[0] + (cx + 0.5) * grid.resolution,
             grid.origin[1] + (cy + 0.5) * grid.resolution,
         )
+        cells.flags.writeable = False
         out.append(Frontier(cells, centroid, grid.center_of((rx, ry)), (rx, ry)))
-    return out
+    return tuple(out)
 
 
 def distance_field(
@@ -65,9 +85,10 @@ def distance_field(
 ) -> np.ndarray:
     """Geodesic distance [m] from world point ``source`` to every cell (inf if unreachable)."""
     sx, sy = grid.cell_of(source, "source")
-    return _core.distance_field(
-        grid._grid, sx, sy, traversal.value, float(max_distance), checked_mask(grid, blocked, "blocked")
-    )
+    blocked = checked_mask(grid, blocked, "blocked")
+    key = (grid_key(grid), sx, sy, traversal.value, float(max_distance), array_key(blocked))
+    return _DISTANCE_FIELD.get(key, lambda: _core.distance_field(
+        grid._grid, sx, sy, traversal.value, float(max_distance), blocked))
 
 
 def astar(
@@ -80,8 +101,15 @@ def astar(
     """A* between world points; its length equals :func:`distance_field` at the goal."""
     sx, sy = grid.cell_of(start, "start")
     gx, gy = grid.cell_of(goal, "goal")
-    cells, length = _core.astar(grid._grid, sx, sy, gx, gy, traversal.value, checked_mask(grid, blocked, "blocked"))
-    return Path(cells, grid.centers_of(cells), float(length))
+    blocked = checked_mask(grid, blocked, "blocked")
+
+    def compute() -> Path:
+        cells, length = _core.astar(grid._grid, sx, sy, gx, gy, traversal.value, blocked)
+        points = grid.centers_of(cells)
+        cells.flags.writeable = points.flags.writeable = False
+        return Path(cells, points, float(length))
+
+    return _ASTAR.get((grid_key(grid), sx, sy, gx, gy, traversal.value, array_key(blocked)), compute)
 
 
 def los_disc(grid: GridMap, center: Point, radius: float) -> np.ndarray:
@@ -102,7 +130,8 @@ def _adversary_arrays(grid: GridMap, adversaries: Iterable[Adversary]) -> tuple[
 def risk_regions(grid: GridMap, adversaries: Iterable[Adversary]) -> np.ndarray:
     """Known risk regions ``D_h``: the union of the adversaries' line-of-sight discs."""
     cells, ranges = _adversary_arrays(grid, adversaries)
-    return _core.risk_regions(grid._grid, cells, ranges)
+    key = (grid_key(grid), array_key(cells), array_key(ranges))
+    return _RISK_REGIONS.get(key, lambda: _core.risk_regions(grid._grid, cells, ranges))
 
 
 def sample_boundary(
@@ -158,11 +187,18 @@ def safe_map(
     one may stand in it, so ``Z_h`` then also holds the filled cells' line-of-sight discs.
     """
     cells, ranges = _adversary_arrays(grid, adversaries)
-    zones, risk, safe = _core.safe_map(
-        grid._grid, cells, ranges, float(risk_range), float(sample_step), bool(ignore_border), int(min_cluster_size),
-        None if sight is None else sight._grid,
-    )
-    return SafeMap(zones, risk, grid.with_data(safe))
+
+    def compute() -> SafeMap:
+        zones, risk, safe = _core.safe_map(
+            grid._grid, cells, ranges, float(risk_range), float(sample_step), bool(ignore_border),
+            int(min_cluster_size), None if sight is None else sight._grid,
+        )
+        safe.flags.writeable = zones.flags.writeable = risk.flags.writeable = False
+        return SafeMap(zones, risk, grid.with_data(safe))
+
+    key = (grid_key(grid), array_key(cells), array_key(ranges), float(risk_range), float(sample_step),
+           bool(ignore_border), int(min_cluster_size), None if sight is None else grid_key(sight))
+    return _SAFE_MAP.get(key, compute)
 
 
 def simplify_path(
@@ -178,9 +214,10 @@ def simplify_path(
     Never longer than the input and never touching a cell the traversal forbids.
     """
     cells = np.asarray(cells)
-    return _core.simplify_path(
-        grid._grid, cells, traversal.value, int(shortcut_attempts), int(seed), checked_mask(grid, blocked, "blocked")
-    )
+    blocked = checked_mask(grid, blocked, "blocked")
+    key = (grid_key(grid), array_key(cells), traversal.value, int(shortcut_attempts), int(seed), array_key(blocked))
+    return _SIMPLIFY.get(key, lambda: _core.simplify_path(
+        grid._grid, cells, traversal.value, int(shortcut_attempts), int(seed), blocked))
 
 
 def segment_passable(

@@ -13,6 +13,10 @@ import numpy as np
 from scipy import ndimage
 
 from bodyguards import _core, core
+from bodyguards.memo import Memo
+
+_FILLED = Memo("fill_unknown_holes")
+_POCKET_ZONES = Memo("pocket_zones")
 
 
 def fill_unknown_holes(grid: core.GridMap, max_area_m2: float = 0.3, sealed_only: bool = False) -> core.GridMap:
@@ -29,6 +33,13 @@ def fill_unknown_holes(grid: core.GridMap, max_area_m2: float = 0.3, sealed_only
             a pocket that touches free space sees out of it (:func:`pocket_zones`), and a
             robot standing next to it sees into it: robots explore those, as frontiers.
     """
+    data = _FILLED.get((core.grid_key(grid), float(max_area_m2), bool(sealed_only)),
+                       lambda: _filled(grid, max_area_m2, sealed_only))
+    return grid.with_data(data) if data is not None else grid
+
+
+def _filled(grid: core.GridMap, max_area_m2: float, sealed_only: bool) -> np.ndarray | None:
+    """The cells of :func:`fill_unknown_holes`, None when nothing is filled."""
     data, filled = _core.fill_unknown_holes(grid._grid, float(max_area_m2))
     if filled and sealed_only:
         pockets = data != grid.data
@@ -38,7 +49,7 @@ def fill_unknown_holes(grid: core.GridMap, max_area_m2: float = 0.3, sealed_only
         open_pockets = np.isin(labels, np.unique(labels[pockets & beside_free]))
         data[open_pockets & pockets] = grid.data[open_pockets & pockets]
         filled = bool((data != grid.data).any())
-    return grid.with_data(data) if filled else grid
+    return data if filled else None
 
 
 def pocket_zones(view: core.GridMap, filled: core.GridMap, risk_range: float) -> np.ndarray:
@@ -56,4 +67,5 @@ def pocket_zones(view: core.GridMap, filled: core.GridMap, risk_range: float) ->
         filled: :func:`fill_unknown_holes` of it.
         risk_range: the adversaries' risk range [m].
     """
-    return _core.pocket_zones(filled._grid, view._grid, float(risk_range))
+    return _POCKET_ZONES.get((core.grid_key(filled), core.grid_key(view), float(risk_range)),
+                             lambda: _core.pocket_zones(filled._grid, view._grid, float(risk_range)))
