@@ -92,6 +92,26 @@ PYBIND11_MODULE(_core, m) {
      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
      py::arg("blocked") = py::none());
 
+  m.def("distances_to", [](const PyGrid& g, int sx, int sy, const py::handle& targets_obj, Traversal t,
+                           double max_distance, const py::object& blocked) {
+    PathConfig cfg;
+    cfg.traversal = t;
+    cfg.max_distance = max_distance;
+    const MaskView b = maskArg(g, blocked, "blocked");
+    const std::vector<Cell> targets = cellsArg(targets_obj, "targets");
+    std::vector<double> d;
+    {
+      py::gil_scoped_release release;
+      d = distancesTo(g.view, {sx, sy}, targets, cfg, b);
+    }
+    const py::ssize_t n = static_cast<py::ssize_t>(d.size());
+    return adopt(std::move(d), {n}, py::dtype::of<double>());
+  }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("targets"),
+     py::arg("traversal") = Traversal::KnownFree,
+     py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+     py::arg("blocked") = py::none(),
+     "distance_field at (N, 2) [x, y] target cells only, bit for bit, stopping once all are settled.");
+
   m.def("astar", [](const PyGrid& g, int sx, int sy, int gx, int gy, Traversal t,
                     const py::object& blocked) {
     PathConfig cfg;

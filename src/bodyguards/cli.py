@@ -45,6 +45,10 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--robots", type=options.positive_int, default=3)
     sim.add_argument("--seed", type=int, default=0)
     sim.add_argument("--sim-time", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
+    sim.add_argument("--method", default="reference", choices=sorted(_methods()),
+                     help="strategy in the loop (default reference, the trivial one)")
+    sim.add_argument("--repeats", type=options.positive_int, default=1,
+                     help="runs of the same mission; the median ratio is reported")
     sim.add_argument("--json", action="store_true")
 
     _add_experiments(suites)

@@ -33,6 +33,7 @@ from bodyguards.memo import Memo, array_key
 # Exact reuse of results on equal inputs (bodyguards.memo): planning asks the same often.
 _FRONTIERS = Memo("frontiers")
 _DISTANCE_FIELD = Memo("distance_field")
+_DISTANCES_TO = Memo("distances_to")
 _ASTAR = Memo("astar")
 _SAFE_MAP = Memo("safe_map")
 _RISK_REGIONS = Memo("risk_regions")
@@ -89,6 +90,27 @@ def distance_field(
     key = (grid_key(grid), sx, sy, traversal.value, float(max_distance), array_key(blocked))
     return _DISTANCE_FIELD.get(key, lambda: _core.distance_field(
         grid._grid, sx, sy, traversal.value, float(max_distance), blocked))
+
+
+def distances_to(
+    grid: GridMap,
+    source: Point,
+    targets: np.ndarray,
+    traversal: Traversal = Traversal.KNOWN_FREE,
+    blocked: np.ndarray | None = None,
+    max_distance: float = math.inf,
+) -> np.ndarray:
+    """:func:`distance_field` at ``targets`` only, ``(N, 2)`` ``[x, y]`` cells: ``(N,)`` [m].
+
+    Equal to the field at those cells bit for bit; the search stops once every target is
+    settled, so a few near targets cost a fraction of a whole field.
+    """
+    sx, sy = grid.cell_of(source, "source")
+    blocked = checked_mask(grid, blocked, "blocked")
+    targets = np.ascontiguousarray(targets, dtype=np.int32).reshape(-1, 2)
+    key = (grid_key(grid), sx, sy, array_key(targets), traversal.value, float(max_distance), array_key(blocked))
+    return _DISTANCES_TO.get(key, lambda: _core.distances_to(
+        grid._grid, sx, sy, targets, traversal.value, float(max_distance), blocked))
 
 
 def astar(

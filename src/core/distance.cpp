@@ -100,14 +100,15 @@ void PathConfig::validate() const {
   }
 }
 
-std::vector<double> distanceField(const GridView& grid, Cell source, const PathConfig& config,
-                                  MaskView blocked) {
-  config.validate();
-  grid.requireInside(source, "source");
+namespace {
+
+/// The Dijkstra of distanceField() over the padded grid, into scratch.dist; with @p settle
+/// (padded cells marked 1), it stops once @p remaining of them have been settled.
+void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
+                 const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
   const double inf = std::numeric_limits<double>::infinity();
   const double straight = grid.resolution();
   const double diagonal = grid.resolution() * kSqrt2;
-  const detail::PaddedPassability pad(grid, config.traversal, blocked);
   const std::uint8_t* pass = pad.data();
   const int w = pad.width();
   Scratch& sc = scratch;  // one thread-local lookup, not one per access
@@ -133,6 +134,10 @@ std::vector<double> distanceField(const GridView& grid, Cell source, const PathC
     const Entry e = q->front();
     q->pop();
     if (e.d > dist[e.i]) continue;  // stale
+    if (settle != nullptr && settle[e.i]) {
+      settle[e.i] = 0;  // popped unstale: its distance is final
+      if (--remaining == 0) return;
+    }
     forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
       const double nd = e.d + ((dx != 0 && dy != 0) ? diagonal : straight);
       if (nd < dist[n] && nd <= max_d) {
@@ -141,11 +146,43 @@ std::vector<double> distanceField(const GridView& grid, Cell source, const PathC
       }
     });
   }
+}
+
+}  // namespace
+
+std::vector<double> distanceField(const GridView& grid, Cell source, const PathConfig& config,
+                                  MaskView blocked) {
+  config.validate();
+  grid.requireInside(source, "source");
+  const detail::PaddedPassability pad(grid, config.traversal, blocked);
+  runDijkstra(grid, pad, source, config, nullptr, 0);
+  const std::vector<double>& dist = scratch.dist;
   std::vector<double> out(grid.size());
   for (int y = 0; y < grid.height(); ++y) {
     std::copy_n(dist.begin() + static_cast<std::ptrdiff_t>(pad.padded(0, y)), grid.width(),
                 out.begin() + static_cast<std::ptrdiff_t>(grid.index(0, y)));
   }
+  return out;
+}
+
+std::vector<double> distancesTo(const GridView& grid, Cell source, const std::vector<Cell>& targets,
+                                const PathConfig& config, MaskView blocked) {
+  config.validate();
+  grid.requireInside(source, "source");
+  for (const Cell& c : targets) grid.requireInside(c, "targets");
+  const detail::PaddedPassability pad(grid, config.traversal, blocked);
+  std::vector<std::uint8_t> settle(pad.size(), 0);
+  std::size_t remaining = 0;
+  for (const Cell& c : targets) {
+    std::uint8_t& mark = settle[pad.padded(c.x, c.y)];
+    remaining += mark == 0;
+    mark = 1;
+  }
+  std::vector<double> out(targets.size(), std::numeric_limits<double>::infinity());
+  if (remaining == 0) return out;
+  runDijkstra(grid, pad, source, config, settle.data(), remaining);
+  const std::vector<double>& dist = scratch.dist;
+  for (std::size_t k = 0; k < targets.size(); ++k) out[k] = dist[pad.padded(targets[k].x, targets[k].y)];
   return out;
 }
 

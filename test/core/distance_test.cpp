@@ -135,3 +135,40 @@ TEST(AStar, UnreachableGoalIsANormalResult) {
   EXPECT_DOUBLE_EQ(same.length, 0.0);
   EXPECT_EQ(same.cells.size(), 1u);
 }
+
+TEST(DistancesTo, EqualsTheFieldBitForBitAtEveryTarget) {
+  const AsciiGrid g({
+      "..........",
+      ".########.",
+      ".#......#.",
+      ".#.####.#.",
+      ".#.#..#.#?",
+      "...#..#..?",
+  }, 0.2);
+  const GridView v = g.view();
+  for (Traversal t : {Traversal::KnownFree, Traversal::UnknownFree}) {
+    PathConfig cfg;
+    cfg.traversal = t;
+    const auto d = distanceField(v, {4, 4}, cfg);
+    // One near target (stops early), a far one, an unreachable one, a duplicate, the source.
+    const std::vector<Cell> targets{{5, 4}, {9, 0}, {4, 1}, {5, 4}, {4, 4}, {9, 5}};
+    const auto some = distancesTo(v, {4, 4}, targets, cfg);
+    ASSERT_EQ(some.size(), targets.size());
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      EXPECT_EQ(some[k], d[v.index(targets[k])]) << "target " << k;  // exact, not near
+    }
+  }
+}
+
+TEST(DistancesTo, HonoursBlockedCellsAndMaxDistance) {
+  const AsciiGrid g({"......"});
+  Mask blocked(6, 0);
+  blocked[3] = 1;
+  EXPECT_EQ(distancesTo(g.view(), {0, 0}, {{5, 0}, {2, 0}}, {}, MaskView{blocked.data()}),
+            (std::vector<double>{kInf, 2.0}));
+  PathConfig cfg;
+  cfg.max_distance = 2.5;
+  EXPECT_EQ(distancesTo(g.view(), {0, 0}, {{2, 0}, {3, 0}}, cfg), (std::vector<double>{2.0, kInf}));
+  EXPECT_TRUE(distancesTo(g.view(), {0, 0}, {}).empty());
+  EXPECT_THROW(distancesTo(g.view(), {0, 0}, {{6, 0}}), CoreError);
+}

@@ -50,6 +50,14 @@ inline bool passable(const GridView& grid, std::size_t i, Traversal traversal, M
 std::vector<double> distanceField(const GridView& grid, Cell source, const PathConfig& config = {},
                                   MaskView blocked = {});
 
+/// @brief distanceField() at @p targets only [m], in their order (inf where unreachable).
+///
+/// The same Dijkstra, stopped once every target is settled: a settled cell's distance is
+/// final, so each value equals distanceField(grid, source, config, blocked) at that cell,
+/// bit for bit, while only the cells nearer than the farthest target are expanded.
+std::vector<double> distancesTo(const GridView& grid, Cell source, const std::vector<Cell>& targets,
+                                const PathConfig& config = {}, MaskView blocked = {});
+
 /// @brief Point-to-point A* with the same moves and costs as distanceField().
 ///
 /// Its length equals distanceField(grid, start)[goal]. An unreachable goal is a normal

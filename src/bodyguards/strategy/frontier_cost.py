@@ -60,7 +60,8 @@ def next_frontier_costs(
     regions: the potential risk zones next to a robot frontier are exactly what exploring
     it would clear, so they may not cut the operator off from it.
 
-    Costs come from three distance fields (robot, operator, goal), not one A* per frontier.
+    Costs come from three distance searches (robot, operator, goal) that stop once every
+    frontier's representative is settled, not one A* per frontier.
     ``nav_map``, when given, is the map the robot drives on (its frontiers and ``chi`` still
     come from ``robot_map``, e.g. a view where uncleared space is unknown).
     """
@@ -69,13 +70,12 @@ def next_frontier_costs(
         return []
     safe = core.safe_map(robot_map, adversaries, risk_range=risk_range, sample_step=sample_step,
                          min_cluster_size=min_cluster_size)
-    d_robot = core.distance_field(nav_map if nav_map is not None else robot_map, robot_position)
-    d_operator = core.distance_field(robot_map, operator_position, blocked=safe.risk)
-    g_goal = core.distance_field(safe.grid, goal, core.Traversal.UNKNOWN_FREE)
-    reps = np.array([f.representative_cell for f in fronts], dtype=np.intp)
-    rows, cols = reps[:, 1], reps[:, 0]
-    robot_d = d_robot[rows, cols]
-    via = d_operator[rows, cols] + g_goal[rows, cols]
+    reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
+    # Only the representatives' distances count: searches that stop once they are settled.
+    robot_d = core.distances_to(nav_map if nav_map is not None else robot_map, robot_position, reps)
+    d_operator = core.distances_to(robot_map, operator_position, reps, blocked=safe.risk)
+    g_goal = core.distances_to(safe.grid, goal, reps, core.Traversal.UNKNOWN_FREE)
+    via = d_operator + g_goal
     cost = weights.w1 * robot_d + weights.w2 * via
     order = np.argsort(cost, kind="stable")
     return [FrontierCost(fronts[k], float(robot_d[k]), float(via[k]), float(cost[k])) for k in order]

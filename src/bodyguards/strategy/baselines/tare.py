@@ -115,12 +115,9 @@ class TareRobot(ExplorationRobot):
             return None
         nav = robot.knowledge.grid
         points = [robot.position, *(c.point for c in candidates)]
-        distances = np.empty((len(points), len(points)))
-        for i, p in enumerate(points):
-            field = core.distance_field(nav, p)
-            for j, q in enumerate(points):
-                x, y = nav.cell_of(q)
-                distances[i, j] = field[y, x]
+        cells = np.array([nav.cell_of(q) for q in points], dtype=np.int32)
+        # Each row: the distance field from one point at the others, settled and stopped there.
+        distances = np.array([core.distances_to(nav, p, cells) for p in points])
         np.fill_diagonal(distances, 0.0)
         reach = min(robot.params.detection_range, robot.params.sensor_range)
         cell_area = targets.resolution**2
