@@ -165,6 +165,22 @@ class Frontier:
         """Number of cells."""
         return int(self.cells.shape[0])
 
+    def centers(self, grid: GridMap) -> np.ndarray:
+        """``grid.centers_of(self.cells)``: the cells' world centres [m], ``(N, 2)``, read-only.
+
+        Kept on the frontier when its cells are read-only (as :func:`bodyguards.core.frontiers`
+        gives them): planning asks for them many times a cycle.
+        """
+        geometry = (grid.resolution, grid.origin)
+        kept = self.__dict__.get("_centers")
+        if kept is not None and kept[0] == geometry:
+            return kept[1]
+        centers = grid.centers_of(self.cells)
+        centers.flags.writeable = False
+        if not self.cells.flags.writeable:
+            object.__setattr__(self, "_centers", (geometry, centers))
+        return centers
+
 
 @dataclass(frozen=True)
 class Path:

@@ -83,7 +83,7 @@ def _strategy(method: str):
 
 
 def run_task(world: str, method: str, robots: int, seed: int,
-             overrides: Optional[Mapping[str, float]] = None) -> Dict[str, Any]:
+             overrides: Optional[Mapping[str, float]] = None, end_on_violation: bool = False) -> Dict[str, Any]:
     """Runs one mission to its end (goal, unreachable, or the mission's own ``time_limit``).
 
     Args:
@@ -93,6 +93,8 @@ def run_task(world: str, method: str, robots: int, seed: int,
         seed: jitter seed of adversaries and robot starts.
         overrides: mission fields to replace (``robot_speed``, ``operator_speed``, ``comm_range``, ...),
             and faults to inject in place of the mission's (:data:`FAULT_OVERRIDES`).
+        end_on_violation: end the run ``violated`` at the operator's first safety violation
+            (``SimConfig.end_on_violation``): it can no longer succeed.
 
     Returns:
         The run's row: key columns, ``success``, then every ``summary.json`` field, flattened.
@@ -115,7 +117,10 @@ def run_task(world: str, method: str, robots: int, seed: int,
     mission = _mission(str(world_path(world)))
     if overrides:
         mission = dataclasses.replace(mission, **{k: float(v) for k, v in overrides.items()})
-    sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots,
+    from bodyguards.sim.engine import SimConfig
+
+    config = SimConfig(time_limit=mission.time_limit, end_on_violation=True) if end_on_violation else None
+    sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots, config=config,
                            faults=fault_spec(mission.faults, faults) if faults else None)
     t0 = time.perf_counter()
     sim.run()

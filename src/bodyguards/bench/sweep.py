@@ -224,6 +224,8 @@ def format_report(report: SweepReport, runs_name: str = "runs.csv") -> str:
     """One line: runs done now, skipped, failed, wall time."""
     text = (f"{report.total} runs: {report.executed} run now, {report.skipped} already in {runs_name}, "
             f"{len(report.errors)} failed; {report.wall_s:.1f} s wall")
+    if report.executed and report.wall_s > 0:
+        text += f" ({60.0 * report.executed / report.wall_s:.1f} runs per minute)"
     if report.repaired_bytes:
         text += f"; cut a truncated last line ({report.repaired_bytes} bytes) off {runs_name}"
     return text

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from bodyguards.bench.paired import paired_difference
-from bodyguards.bench.runs import is_success, row_key, world_label
+from bodyguards.bench.runs import is_success, row_key, run_task, world_label
 from bodyguards.bench.runs_csv import RunsFile
 from bodyguards.bench.sweep import RunSpec, format_report, plural, sweep_command, sweep_status
 
@@ -45,6 +45,16 @@ class CellStats:
     successes: int
     means: Mapping[str, float]
     violations: Optional[float]
+
+
+def table1_task(world: str, method: str, robots: int, seed: int,
+                overrides: Optional[Mapping[str, float]] = None) -> Dict[str, Any]:
+    """:func:`~bodyguards.bench.runs.run_task` ended at the first safety violation.
+
+    The table counts only successful runs (reached, zero violations), so a run that violated
+    can no longer count and need not go on to its time limit (N-PRZ, caught, ran 3600 s).
+    """
+    return run_task(world, method, robots, seed, overrides, end_on_violation=True)
 
 
 def table1_specs(worlds: Sequence[str], methods: Sequence[str], robots: Sequence[int], seeds: int) -> List[RunSpec]:
@@ -92,7 +102,8 @@ def table1_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSpec])
     legend = ", ".join(f"{case}: {plural(n, 'robot')}" for case, n in zip(cases, teams))
     lines += ["", f"{legend}. Success: successful runs / runs (the operator reached the goal with zero safety "
               "violations). Safety viol.: mean per run of entries into a true risk region or outside the "
-              "operator's known free space. `--`: no successful run. Best value per scenario and column in bold."]
+              "operator's known free space, up to the first (a run ends at its first violation: it can no longer "
+              "succeed). `--`: no successful run. Best value per scenario and column in bold."]
     return "\n".join(lines) + "\n"
 
 
@@ -230,7 +241,7 @@ def main(args) -> int:
     specs = table1_specs(worlds, methods, args.robots, args.seeds)
     out = Path(args.out)
     runs = RunsFile(out / "runs.csv")
-    report = sweep_command(specs, runs, args.workers, args.scheduler)
+    report = sweep_command(specs, runs, args.workers, args.scheduler, task=table1_task)
     if report is None:
         return 1
     loaded = runs.load()

@@ -134,7 +134,9 @@ class Simulation:
         seen = core.reveal(self.truth, view.position, sensor_range)
         # Detection: an adversary is seen iff its cell is in sight within detection range, the
         # same sight rule that marks cells cleared, so a cleared cell never hides one.
-        cleared = core.reveal(self.truth, view.position, min(detection_range, sensor_range))
+        reach = min(detection_range, sensor_range)
+        # Detection as far as the sensor (the default): the same cells, not a second scan.
+        cleared = seen if reach == sensor_range else core.reveal(self.truth, view.position, reach)
         shift = cell_shift(self.faults.pose_error(view.index, travelled), self.truth.resolution)
         values, seen_on_map, cleared_on_map = registered_scan(self.truth, seen, cleared, shift)
         view.knowledge.observe(values, seen_on_map, self.t, cleared_on_map)

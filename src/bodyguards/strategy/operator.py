@@ -141,7 +141,8 @@ def operator_step(operator, params: OperatorParams = OperatorParams()):
     """The operator's plan for the simulator's agent view (``bodyguards.agent.strategy_api``).
 
     Replans when its knowledge changed (``Knowledge.version``) or its plan ran out; otherwise
-    keeps the rest of the plan, since the same knowledge gives the same plan. Risk is judged
+    keeps the rest of the plan, since the same knowledge gives the same plan (and a waiting
+    operator with unchanged knowledge gets its last plan back, not a replan). Risk is judged
     on the cleared view: mapped but uncleared space may hide adversaries.
     """
     from bodyguards.agent.strategy_api import Plan
@@ -150,8 +151,16 @@ def operator_step(operator, params: OperatorParams = OperatorParams()):
     if operator.memory.get("version") == version and operator.plan.waypoints:
         return operator.plan
     operator.memory["version"] = version
+    # plan_operator is a function of the position, the knowledge (its version) and the goal:
+    # a waiting operator asked again on unchanged knowledge gets its last plan back.
+    key = (version, operator.position, operator.params.goal, params)
+    last = operator.memory.get("last_decision")
+    if last is not None and last[0] == key:
+        return last[1]
     decision = plan_operator(operator.position, operator.knowledge.risk_view(), operator.knowledge.adversary_list(),
                              operator.params.goal, params)
     estimate = decision.estimate if math.isfinite(decision.estimate) else None
     moving = len(decision.path) > 1 or (decision.path and math.dist(decision.path[0], operator.position) > 1e-6)
-    return Plan(decision.path, "move" if moving else "wait", decision.target, estimate)
+    plan = Plan(decision.path, "move" if moving else "wait", decision.target, estimate)
+    operator.memory["last_decision"] = (key, plan)
+    return plan

@@ -19,7 +19,7 @@ from bodyguards.strategy.holes import pocket_zones
 
 def frontier_gap(grid: core.GridMap, frontier: core.Frontier, point: core.Point) -> float:
     """Distance [m] from ``point`` to the nearest cell of ``frontier``."""
-    centers = grid.centers_of(frontier.cells)
+    centers = frontier.centers(grid)
     return float(np.min(np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1])))
 
 
@@ -100,7 +100,7 @@ def nearest_frontier_cell(grid: core.GridMap, frontier: core.Frontier, point: co
                   avoid: Sequence[core.Point] = (), radius: float = 0.0) -> Optional[core.Point]:
     """The centre of ``frontier``'s cell nearest to ``point`` [m], of those farther than
     ``radius`` [m] from every point of ``avoid``; None if there is none."""
-    centers = grid.centers_of(frontier.cells)
+    centers = frontier.centers(grid)
     if len(avoid):
         a = np.asarray(avoid, dtype=float)
         gaps = np.hypot(centers[:, None, 0] - a[None, :, 0], centers[:, None, 1] - a[None, :, 1])
