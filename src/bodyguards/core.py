@@ -41,8 +41,20 @@ _SIMPLIFY = Memo("simplify_path")
 
 
 def grid_key(grid: GridMap) -> tuple:
-    """A hashable stand-in for ``grid``'s cells and geometry (a :class:`~bodyguards.memo.Memo` key)."""
-    return (array_key(grid.data), grid.resolution, grid.origin, grid.occupied_threshold)
+    """A hashable stand-in for ``grid``'s cells and geometry (a :class:`~bodyguards.memo.Memo` key).
+
+    Kept on a grid whose cells are read-only (memo results, :meth:`Knowledge.risk_view`): the
+    same key object again hashes in no time (bytes keep their hash) and compares by identity.
+    """
+    kept = grid.__dict__.get("_memo_key")
+    if kept is not None:
+        return kept
+    key = (array_key(grid.data), grid.resolution, grid.origin, grid.occupied_threshold)
+    data = grid.data
+    # Read-only and not a view of another array (which might still change under it).
+    if not data.flags.writeable and not isinstance(data.base, np.ndarray):
+        object.__setattr__(grid, "_memo_key", key)
+    return key
 
 
 def frontier_mask(grid: GridMap, ignore_border: bool = False) -> np.ndarray:

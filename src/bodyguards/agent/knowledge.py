@@ -30,6 +30,7 @@ class Knowledge:
     adversaries: Dict[int, core.Adversary] = field(default_factory=dict)
     version: int = 0
     detected: Dict[int, float] = field(default_factory=dict)
+    _risk_view: Optional[Tuple[int, core.GridMap]] = field(default=None, init=False, repr=False, compare=False)
 
     @classmethod
     def unknown_like(cls, truth: core.GridMap) -> Knowledge:
@@ -65,10 +66,19 @@ class Knowledge:
 
         Potential risk zones (``eq:TEZ``) computed on this view guard against adversaries that
         stand in mapped but uncleared space, as well as in unknown space.
+
+        Kept for the current :attr:`version` (a read-only copy): every change of the map or of
+        ``cleared`` must grow the version, as :meth:`observe` and :meth:`merge_from` do.
         """
+        kept = self._risk_view
+        if kept is not None and kept[0] == self.version:
+            return kept[1]
         data = self.grid.data.copy()
         data[~self.cleared & (data >= 0) & (data < self.grid.occupied_threshold)] = core.UNKNOWN
-        return self.grid.with_data(data)
+        data.flags.writeable = False
+        view = self.grid.with_data(data)
+        self._risk_view = (self.version, view)
+        return view
 
     def learn_adversary(self, key: int, adversary: core.Adversary, t: Optional[float] = None) -> None:
         """Records an adversary, detected at time ``t`` [s] (None: heard from another agent)."""

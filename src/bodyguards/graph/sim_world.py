@@ -150,7 +150,9 @@ class SimWorld:
         """The operator's own map (for the safety monitor and the summary)."""
         knowledge = self.sim.operator.view.knowledge
         data = warp(grid.data, GridGeometry.of(grid), world_from_map, GridGeometry.of(knowledge.grid), core.UNKNOWN)
-        np.copyto(knowledge.grid.data, data)
+        if not np.array_equal(data, knowledge.grid.data):
+            np.copyto(knowledge.grid.data, data)
+            knowledge.version += 1  # the map changed (Knowledge.risk_view is kept per version)
         self._operator_map = (grid, world_from_map)
         self.operator_map_seen = True
 
