@@ -86,17 +86,19 @@ def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
 
 
 def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int
-                  ) -> Tuple[Optional[core.Frontier], float, np.ndarray]:
-    """Best frontier by ``chi(p, f, p_G)`` on ``safe``, its value [m], and the field d from ``position``."""
-    d = core.distance_field(safe, position)
+                  ) -> Tuple[Optional[core.Frontier], float]:
+    """Best frontier by ``chi(p, f, p_G)`` on ``safe`` and its value [m].
+
+    ``d`` and ``g`` are wanted at the frontiers' representatives only: searches that stop once
+    those are settled (:func:`~bodyguards.core.distances_to`).
+    """
     fronts = core.frontiers(safe, min_cluster_size=min_cluster_size)
     if not fronts:
-        return None, math.inf, d
-    g = core.distance_field(safe, goal, core.Traversal.UNKNOWN_FREE)
-    reps = np.array([f.representative_cell for f in fronts])
-    chi = d[reps[:, 1], reps[:, 0]] + g[reps[:, 1], reps[:, 0]]
+        return None, math.inf
+    reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
+    chi = core.distances_to(safe, position, reps) + core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
     k = int(np.argmin(chi))
-    return fronts[k], float(chi[k]), d
+    return fronts[k], float(chi[k])
 
 
 def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequence[core.Adversary],
@@ -116,11 +118,11 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
     estimate = math.inf
     to_goal = False
     if safe.known_free()[gy, gx]:
-        d = core.distance_field(safe, position)
-        if math.isfinite(d[gy, gx]):
-            target, estimate, to_goal = goal, float(d[gy, gx]), True
+        direct = float(core.distances_to(safe, position, np.array([[gx, gy]], dtype=np.int32))[0])
+        if math.isfinite(direct):
+            target, estimate, to_goal = goal, direct, True
     if target is None:
-        best, estimate, _ = via_estimates(safe, position, goal, params.min_cluster_size)
+        best, estimate = via_estimates(safe, position, goal, params.min_cluster_size)
         if best is None or not math.isfinite(estimate):
             return OperatorPlan((), position, math.inf, False)
         target = best.representative

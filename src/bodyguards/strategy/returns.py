@@ -227,6 +227,7 @@ def optimize_return(
                    for k in robot_idx]
     meetings = meeting_candidates(operator_pts, operator_arcs, params.spacing, params.max_meeting_candidates,
                                    before.known_free(), before)
+    targets = np.array(robot_cells, dtype=np.int32).reshape(-1, 2)
     last_meeting = len(meetings) - 1
     last_robot = len(robot_idx) - 1
 
@@ -239,8 +240,8 @@ def optimize_return(
             chi = after.chi(point)
             travel = None
             if math.isfinite(chi):
-                field = core.distance_field(robot_nav, point, core.Traversal.UNKNOWN_FREE)
-                travel = np.array([field[cy, cx] for cx, cy in robot_cells], dtype=np.float64)
+                # Wanted at the robot's candidate cells only: a search stopped once they are settled.
+                travel = core.distances_to(robot_nav, point, targets, core.Traversal.UNKNOWN_FREE)
             cache[cell] = (chi, travel)
         per_meeting.append(cache[cell])
 

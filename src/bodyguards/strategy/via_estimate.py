@@ -67,14 +67,15 @@ class ViaEstimate:
 
     def best(self, point: Point) -> Tuple[Optional[Tuple[int, int]], float]:
         """``eq:temporary-h-goal`` from ``point``: the goal's cell or the best frontier's, and ``chi`` [m]."""
-        d = core.distance_field(self.safe, point)
+        # Distances at the goal, else at the representatives, from searches stopped there.
         if self.goal_free:
-            direct = d[self.goal_cell[1], self.goal_cell[0]]
+            direct = core.distances_to(self.safe, point, np.array([self.goal_cell], dtype=np.int32))[0]
             if math.isfinite(direct):
                 return self.goal_cell, float(direct)
         if self.rows.size == 0:
             return None, math.inf
-        via = d[self.rows, self.cols] + self.goal_via
+        reps = np.stack([self.cols, self.rows], axis=1).astype(np.int32)
+        via = core.distances_to(self.safe, point, reps) + self.goal_via
         k = int(np.argmin(via))
         if not math.isfinite(via[k]):
             return None, math.inf
@@ -98,8 +99,7 @@ def via_estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal
     reps = np.array([f.representative_cell for f in fronts], dtype=np.intp).reshape(-1, 2)
     rows, cols = reps[:, 1], reps[:, 0]
     if fronts:
-        g_goal = core.distance_field(safe, goal, core.Traversal.UNKNOWN_FREE)
-        goal_via = g_goal[rows, cols]
+        goal_via = core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
     else:
         goal_via = np.empty(0, dtype=np.float64)
     goal_free = bool(safe.known_free()[gy, gx])
