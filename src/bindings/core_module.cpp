@@ -127,6 +127,12 @@ PYBIND11_MODULE(_core, m) {
      py::arg("goal_y"), py::arg("traversal") = Traversal::KnownFree,
      py::arg("blocked") = py::none(), "(cells (N, 2) [x, y], length [m]); length inf when unreachable.");
 
+  m.def("count_visible_unknown", [](const PyGrid& g, int cx, int cy, double range) {
+    py::gil_scoped_release release;
+    return countVisibleUnknown(g.view, {cx, cy}, range);
+  }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("range"),
+     "Unknown cells in sight within range [m]: count of reveal & unknown, without the mask.");
+
   m.def("reveal", [](const PyGrid& g, int cx, int cy, double range) {
     Mask mask;
     {

@@ -278,6 +278,16 @@ def reveal(grid: GridMap, position: Point, sensor_range: float) -> np.ndarray:
     return _core.reveal(grid._grid, cx, cy, float(sensor_range))
 
 
+def visible_unknown_count(grid: GridMap, position: Point, sensor_range: float) -> int:
+    """Unknown cells of :func:`reveal` from ``position`` within ``sensor_range`` [m] [cells].
+
+    ``count_nonzero(reveal(...) & grid.unknown())`` without the masks: only the unknown cells'
+    sight lines are traced.
+    """
+    cx, cy = grid.cell_of(position, "position")
+    return int(_core.count_visible_unknown(grid._grid, cx, cy, float(sensor_range)))
+
+
 def scan(grid: GridMap, position: Point, angles: Sequence[float] | np.ndarray, max_range: float) -> np.ndarray:
     """Laser ranges [m] from ``position`` along world-frame beam ``angles`` [rad]."""
     grid.cell_of(position, "position")

@@ -114,6 +114,24 @@ double radiusInCells(const GridView& grid, double radius, const char* what) {
   return cells;
 }
 
+/// True when offset @p k of @p t is in sight of @p center: no occupied cell on its sight
+/// line, and no corner it passes between two occupied cells.
+inline bool inSight(const GridView& grid, const DiscTemplate& t, std::size_t k, Cell center) {
+  const std::int8_t* data = grid.data();
+  const int occ = grid.occupiedThreshold();
+  for (int r = t.ray_begin[k]; r < t.ray_begin[k + 1]; ++r) {
+    // Intermediate cells lie between two in-grid cells, hence inside the grid.
+    if (data[grid.index(center.x + t.ray_x[r], center.y + t.ray_y[r])] >= occ) return false;
+  }
+  for (int c = t.corner_begin[k]; c < t.corner_begin[k + 1]; ++c) {
+    if (data[grid.index(center.x + t.corner_x[c], center.y + t.corner_y[c])] >= occ &&
+        data[grid.index(center.x + t.corner_x2[c], center.y + t.corner_y2[c])] >= occ) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void LosConfig::validate() const {
@@ -133,8 +151,6 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
   grid.requireInside(center, "center");
   if (out.size() != grid.size()) throw CoreError("out: mask size differs from the grid");
   const auto t = discTemplate(radiusInCells(grid, radius, "radius"));
-  const std::int8_t* data = grid.data();
-  const int occ = grid.occupiedThreshold();
   const std::size_t n = t->dx.size();
   for (std::size_t k = 0; k < n; ++k) {
     const int x = center.x + t->dx[k];
@@ -143,20 +159,22 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
     const std::size_t target = grid.index(x, y);
     if (out[target]) continue;
     if (!restrict_to.empty() && !restrict_to[target]) continue;
-    bool visible = true;
-    for (int r = t->ray_begin[k]; r < t->ray_begin[k + 1]; ++r) {
-      // Intermediate cells lie between two in-grid cells, hence inside the grid.
-      if (data[grid.index(center.x + t->ray_x[r], center.y + t->ray_y[r])] >= occ) {
-        visible = false;
-        break;
-      }
-    }
-    for (int c = t->corner_begin[k]; visible && c < t->corner_begin[k + 1]; ++c) {
-      visible = !(data[grid.index(center.x + t->corner_x[c], center.y + t->corner_y[c])] >= occ &&
-                  data[grid.index(center.x + t->corner_x2[c], center.y + t->corner_y2[c])] >= occ);
-    }
-    if (visible) out[target] = 1;
+    if (inSight(grid, *t, k, center)) out[target] = 1;
   }
+}
+
+std::size_t countVisibleUnknown(const GridView& grid, Cell center, double range) {
+  grid.requireInside(center, "center");
+  const auto t = discTemplate(radiusInCells(grid, range, "range"));
+  const std::int8_t* data = grid.data();
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < t->dx.size(); ++k) {
+    const int x = center.x + t->dx[k];
+    const int y = center.y + t->dy[k];
+    if (!grid.contains(x, y) || data[grid.index(x, y)] >= 0) continue;
+    count += inSight(grid, *t, k, center) ? 1 : 0;
+  }
+  return count;
 }
 
 Mask losDisc(const GridView& grid, Cell center, const LosConfig& config) {

@@ -151,3 +151,27 @@ TEST(LosDisc, AStaircaseWallBlocksSightAtItsCorners) {
   });
   EXPECT_TRUE(losDisc(open_g.view(), {1, 2}, cfg)[open_g.view().index(2, 1)]);  // one side free
 }
+
+TEST(CountVisibleUnknown, EqualsTheRevealedUnknownCellsFromEveryCell) {
+  const AsciiGrid g({
+      "??????????????",
+      "?....#.....???",
+      "?.##.#..?..#.?",
+      "?.#?.....#..??",
+      "?....###.#.?.?",
+      "??.?...#.....?",
+      "??????????????",
+  }, 0.5);
+  const GridView v = g.view();
+  for (double range : {1.0, 2.5, 6.0}) {
+    for (int y = 0; y < v.height(); ++y) {
+      for (int x = 0; x < v.width(); ++x) {
+        const Mask seen = reveal(v, {x, y}, range);
+        std::size_t expected = 0;
+        for (std::size_t i = 0; i < seen.size(); ++i) expected += (seen[i] && v.data()[i] < 0) ? 1 : 0;
+        EXPECT_EQ(countVisibleUnknown(v, {x, y}, range), expected) << x << "," << y << " r " << range;
+      }
+    }
+  }
+  EXPECT_THROW(countVisibleUnknown(v, {14, 0}, 1.0), CoreError);
+}

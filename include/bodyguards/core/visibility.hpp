@@ -42,6 +42,11 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
 /// 4-neighbour of a free cell in sight (a wall seen at a grazing angle).
 Mask reveal(const GridView& grid, Cell center, double range);
 
+/// @brief Unknown cells in sight of @p center within @p range [m] [cells]: the count of
+/// reveal(grid, center, range) & unknown, without the mask; only unknown cells' sight lines
+/// are traced (unknown cells never block sight and are never wall faces).
+std::size_t countVisibleUnknown(const GridView& grid, Cell center, double range);
+
 /// @brief Ranges [m] from world point (@p x, @p y) [m] along each beam angle [rad, world frame]
 /// to the boundary of the first occupied cell; max_range where nothing is hit within range
 /// or the beam leaves the grid.

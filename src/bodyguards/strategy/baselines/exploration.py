@@ -56,8 +56,7 @@ def visible_unknown(targets: core.GridMap, point: core.Point, sensor_range: floa
 
     Unknown cells do not block sight, so the gain is optimistic, as exploration gains are.
     """
-    seen = core.reveal(targets, point, sensor_range)
-    return int(np.count_nonzero(seen & targets.unknown()))
+    return core.visible_unknown_count(targets, point, sensor_range)
 
 
 def near_any(point: core.Point, others: Sequence[core.Point], radius: float) -> bool:
@@ -112,11 +111,11 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
         fronts = core.frontiers(targets, min_cluster_size=self.operator_params.min_cluster_size)
         if not fronts:
             return []
-        field = core.distance_field(robot.knowledge.grid, robot.position)
+        reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
+        distances = core.distances_to(robot.knowledge.grid, robot.position, reps)  # stopped at the last
         out = []
-        for f in fronts:
-            x, y = f.representative_cell
-            travel = float(field[y, x])
+        for f, d in zip(fronts, distances):
+            travel = float(d)
             if math.isfinite(travel) and not near_any(f.representative, given_up, 1.5 * targets.resolution):
                 out.append(Candidate(f, f.representative, travel))
         out.sort(key=lambda c: c.travel)

@@ -74,21 +74,24 @@ def sample_viewpoints(nav: core.GridMap, start: core.Point, rng: np.random.Gener
     if free.shape[0] == 0:
         return np.empty((0, 2))
     use_bias = bias_cells is not None and len(bias_cells) > 0 and bias > 0
-    tree = [np.asarray(start, dtype=np.float64)]
+    tree = np.empty((nodes + 2, 2), dtype=np.float64)  # the root, then the nodes grown so far
+    tree[0] = np.asarray(start, dtype=np.float64)
+    size = 1
     for _ in range(4 * nodes):
-        if len(tree) > nodes:
+        if size > nodes:
             break
         pool = bias_cells if use_bias and rng.random() < bias else free
         sample = nav.centers_of(pool[rng.integers(pool.shape[0])])[0]
-        points = np.asarray(tree)
+        points = tree[:size]
         gaps = np.hypot(points[:, 0] - sample[0], points[:, 1] - sample[1])
         k = int(np.argmin(gaps))
         if gaps[k] < 0.5 * nav.resolution:
             continue  # already in the tree
         new = sample if gaps[k] <= step else points[k] + (sample - points[k]) / gaps[k] * step
         if core.segment_passable(nav, tuple(points[k]), tuple(new)):
-            tree.append(new)
-    return np.asarray(tree[1:]).reshape(-1, 2)
+            tree[size] = new
+            size += 1
+    return tree[1:size].copy()
 
 
 def best_per_cost(gains: Sequence[float], costs: Sequence[float], cost_offset: float) -> Optional[int]:
@@ -123,19 +126,19 @@ class FsmpRobot(ExplorationRobot):
         rng = np.random.default_rng([robot.index + 1, round(t * 1000)])
         frontier_cells = np.argwhere(core.frontier_mask(targets))[:, ::-1]
         nodes = sample_viewpoints(nav, robot.position, rng, f.nodes, f.step, frontier_cells, f.frontier_bias)
-        field = core.distance_field(nav, robot.position)
+        cells = np.array([nav.cell_of((float(x), float(y))) for x, y in nodes], dtype=np.int32).reshape(-1, 2)
+        travel = core.distances_to(nav, robot.position, cells)  # stopped once every node is settled
         peers = self._peer_targets(robot)
         reach = self._reach(robot)
         points: List[core.Point] = []
         gains: List[float] = []
         costs: List[float] = []
-        for x, y in nodes:
+        for (x, y), node_travel in zip(nodes, travel):
             point = (float(x), float(y))
             if near_any(point, given_up, 1.5 * nav.resolution):
                 continue
             gain = visible_unknown(targets, point, reach)
-            cx, cy = nav.cell_of(point)
-            cost = float(field[cy, cx])
+            cost = float(node_travel)
             if near_any(point, peers, self.params.peer_radius):
                 cost += self.params.peer_penalty
             points.append(point)
