@@ -96,8 +96,8 @@ class Knowledge:
         """
         take = (other.stamp > self.stamp) & (other.grid.data >= 0)
         changed = int(np.count_nonzero(take & (self.grid.data != other.grid.data)))
-        self.grid.data[take] = other.grid.data[take]
-        self.stamp[take] = other.stamp[take]
+        np.copyto(self.grid.data, other.grid.data, where=take)  # as data[take] = ..., without gathering
+        np.copyto(self.stamp, other.stamp, where=take)
         newly_cleared = int(np.count_nonzero(other.cleared & ~self.cleared))
         if newly_cleared:
             self.cleared |= other.cleared
