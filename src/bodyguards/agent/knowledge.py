@@ -10,6 +10,15 @@ import numpy as np
 from bodyguards import core
 
 
+def _window(mask: np.ndarray) -> Tuple[slice, slice]:
+    """The bounding box of ``mask``'s set cells as a pair of slices (empty slices if none)."""
+    rows = np.flatnonzero(mask.any(axis=1))
+    cols = np.flatnonzero(mask.any(axis=0))
+    if not rows.size:
+        return slice(0, 0), slice(0, 0)
+    return slice(int(rows[0]), int(rows[-1]) + 1), slice(int(cols[0]), int(cols[-1]) + 1)
+
+
 @dataclass
 class Knowledge:
     """An agent's own map (OccupancyGrid semantics) and the adversaries it knows of.
@@ -47,16 +56,23 @@ class Knowledge:
             t: the time [s].
             cleared: cells in sight within detection range, if any.
         """
-        data = self.grid.data
+        # Only the window around what was seen can change (a scan is a disc of a large grid).
+        win = _window(seen if cleared is None else seen | cleared)
+        seen = seen[win]
+        data = self.grid.data[win]
+        truth_data = truth.data[win]
         new = int(np.count_nonzero(seen & (data < 0)))
-        differs = seen & (data != truth.data)
-        np.copyto(self.stamp, t, where=seen)
+        differs = seen & (data != truth_data)
+        np.copyto(self.stamp[win], t, where=seen)
         changed = bool(differs.any())
         if changed:
-            np.copyto(data, truth.data, where=differs)
-        if cleared is not None and (cleared & ~self.cleared).any():
-            self.cleared |= cleared
-            changed = True
+            np.copyto(data, truth_data, where=differs)
+        if cleared is not None:
+            cleared = cleared[win]
+            mine = self.cleared[win]
+            if (cleared & ~mine).any():
+                mine |= cleared
+                changed = True
         if changed:
             self.version += 1
         return new
