@@ -241,11 +241,12 @@ class BodyGuardsRobot:
                  and t - heard <= p.peer_plan_timeout]
 
         given_up_radius = 1.5 * nav.resolution  # the same or the next cell
+        avoid = list(dict.fromkeys(given_up))  # each point once: a robot near its target adds it every cycle
 
         def given_up_on(point: core.Point) -> bool:
-            return any(math.dist(point, q) <= given_up_radius for q in given_up)
+            return any(math.dist(point, q) <= given_up_radius for q in avoid)
 
-        blocker, blocker_spot = self._blocker(robot, targets, costs, operator_position, given_up, given_up_radius)
+        blocker, blocker_spot = self._blocker(robot, targets, costs, operator_position, avoid, given_up_radius)
 
         best = None
         best_cost = math.inf
@@ -264,7 +265,7 @@ class BodyGuardsRobot:
                 # The representative stays unseen from where the robot got to (a shadow behind a
                 # rock, say), but the rest of the cluster may hold the way on: try its cell
                 # nearest the robot that it has not given up on.
-                other = nearest_frontier_cell(targets, c.frontier, robot.position, given_up, given_up_radius)
+                other = nearest_frontier_cell(targets, c.frontier, robot.position, avoid, given_up_radius)
                 if other is None:
                     continue
                 pinned[id(c)] = other
