@@ -142,7 +142,8 @@ def statistics_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSp
               "percentile bootstrap 95 % interval; negative is faster than "
               f"{DISPLAY_NAMES[REFERENCE_METHOD]}. Stall: the operator stood still over {STALL_S:.0f} s at once. "
               "Returns by optimisation: return events the return optimisation sent a robot to, of all "
-              "return events (the rest: other rules, or robots that came by)."]
+              "return events (the rest: other rules, or robots that came by). A run ends at its first safety "
+              "violation: its stalls, returns and violations count up to it."]
     return "\n".join(lines) + "\n"
 
 
