@@ -14,12 +14,14 @@ change a result another caller will be given (numpy raises on a write instead).
 from __future__ import annotations
 
 from collections import OrderedDict
-from typing import Any, Callable, Dict, Hashable, Tuple
+from contextlib import contextmanager
+from typing import Any, Callable, Dict, Hashable, Iterator, Tuple
 
 import numpy as np
 
 DEFAULT_SIZE = 32  # distinct inputs kept per function
 _MEMOS: Dict[str, Memo] = {}
+_ENABLED = [True]  # off inside disabled(): every call computes (benchmarks time the core itself)
 
 
 def array_key(array: np.ndarray | None) -> Hashable:
@@ -67,6 +69,8 @@ class Memo:
 
     def get(self, key: Hashable, compute: Callable[[], Any]) -> Any:
         """The result for ``key``: an earlier one if the inputs were seen, else ``compute()``, frozen."""
+        if not _ENABLED[0]:
+            return freeze(compute())
         entries = self._entries
         if key in entries:
             entries.move_to_end(key)
@@ -82,6 +86,17 @@ class Memo:
     def clear(self) -> None:
         """Forgets every result (the counts stay)."""
         self._entries.clear()
+
+
+@contextmanager
+def disabled() -> Iterator[None]:
+    """Within the block every memo computes afresh and keeps nothing (``bench core`` times the core)."""
+    before = _ENABLED[0]
+    _ENABLED[0] = False
+    try:
+        yield
+    finally:
+        _ENABLED[0] = before
 
 
 def memo_stats() -> Dict[str, Tuple[int, int]]:

@@ -39,3 +39,14 @@ def test_cached_results_are_read_only_and_follow_their_input():
     second = core.distance_field(grid, (2.5, 2.5))
     assert np.isfinite(second[2, 15])
     assert np.isinf(first[2, 15])
+
+
+def test_inside_disabled_every_call_computes():
+    from bodyguards import memo
+
+    grid = core.GridMap(np.zeros((8, 8), np.int8), 1.0)
+    with memo.disabled():
+        first = core.distance_field(grid, (0.5, 0.5))
+        second = core.distance_field(grid, (0.5, 0.5))
+    assert first is not second and np.array_equal(first, second)
+    assert core.distance_field(grid, (0.5, 0.5)) is core.distance_field(grid, (0.5, 0.5))

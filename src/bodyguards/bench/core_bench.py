@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from bodyguards import core
+from bodyguards import core, memo
 from bodyguards.bench.synthetic import SyntheticScene, office_scene
 from bodyguards.strategy.frontier_cost import next_frontier_costs
 
@@ -102,7 +102,13 @@ def _peer_ops(scene: SyntheticScene) -> list[tuple[str, str, Callable[[], object
 
 
 def run(repeats: int = 50, grids: tuple[tuple[int, int], ...] = GRIDS, seed: int = 0) -> list[Record]:
-    """Times every operation and peer on every grid."""
+    """Times every operation and peer on every grid, with the planning memo off: the same input
+    again and again would time the memo, not the core."""
+    with memo.disabled():
+        return _run(repeats, grids, seed)
+
+
+def _run(repeats: int, grids: tuple[tuple[int, int], ...], seed: int) -> list[Record]:
     records = []
     for width, height in grids:
         scene = office_scene(width, height, seed=seed)
