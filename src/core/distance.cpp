@@ -102,8 +102,10 @@ void PathConfig::validate() const {
 
 namespace {
 
-/// The Dijkstra of distanceField() over the padded grid, into scratch.dist; with @p settle
-/// (padded cells marked 1), it stops once @p remaining of them have been settled.
+/// The Dijkstra of distanceField() over the padded grid, into scratch.dist; with kSettle, it
+/// stops once @p remaining of the padded cells marked 1 in @p settle have been settled (a
+/// template, so that the whole field pays no check in its inner loop).
+template <bool kSettle>
 void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
                  const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
   const double inf = std::numeric_limits<double>::infinity();
@@ -134,9 +136,11 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
     const Entry e = q->front();
     q->pop();
     if (e.d > dist[e.i]) continue;  // stale
-    if (settle != nullptr && settle[e.i]) {
-      settle[e.i] = 0;  // popped unstale: its distance is final
-      if (--remaining == 0) return;
+    if constexpr (kSettle) {
+      if (settle[e.i]) {
+        settle[e.i] = 0;  // popped unstale: its distance is final
+        if (--remaining == 0) return;
+      }
     }
     forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
       const double nd = e.d + ((dx != 0 && dy != 0) ? diagonal : straight);
@@ -155,7 +159,7 @@ std::vector<double> distanceField(const GridView& grid, Cell source, const PathC
   config.validate();
   grid.requireInside(source, "source");
   const detail::PaddedPassability pad(grid, config.traversal, blocked);
-  runDijkstra(grid, pad, source, config, nullptr, 0);
+  runDijkstra<false>(grid, pad, source, config, nullptr, 0);
   const std::vector<double>& dist = scratch.dist;
   std::vector<double> out(grid.size());
   for (int y = 0; y < grid.height(); ++y) {
@@ -180,7 +184,7 @@ std::vector<double> distancesTo(const GridView& grid, Cell source, const std::ve
   }
   std::vector<double> out(targets.size(), std::numeric_limits<double>::infinity());
   if (remaining == 0) return out;
-  runDijkstra(grid, pad, source, config, settle.data(), remaining);
+  runDijkstra<true>(grid, pad, source, config, settle.data(), remaining);
   const std::vector<double>& dist = scratch.dist;
   for (std::size_t k = 0; k < targets.size(); ++k) out[k] = dist[pad.padded(targets[k].x, targets[k].y)];
   return out;
