@@ -92,6 +92,26 @@ PYBIND11_MODULE(_core, m) {
      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
      py::arg("blocked") = py::none());
 
+  m.def("distances_to", [](const PyGrid& g, int sx, int sy, const py::handle& targets_obj, Traversal t,
+                           double max_distance, const py::object& blocked) {
+    PathConfig cfg;
+    cfg.traversal = t;
+    cfg.max_distance = max_distance;
+    const MaskView b = maskArg(g, blocked, "blocked");
+    const std::vector<Cell> targets = cellsArg(targets_obj, "targets");
+    std::vector<double> d;
+    {
+      py::gil_scoped_release release;
+      d = distancesTo(g.view, {sx, sy}, targets, cfg, b);
+    }
+    const py::ssize_t n = static_cast<py::ssize_t>(d.size());
+    return adopt(std::move(d), {n}, py::dtype::of<double>());
+  }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("targets"),
+     py::arg("traversal") = Traversal::KnownFree,
+     py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+     py::arg("blocked") = py::none(),
+     "distance_field at (N, 2) [x, y] target cells only, bit for bit, stopping once all are settled.");
+
   m.def("astar", [](const PyGrid& g, int sx, int sy, int gx, int gy, Traversal t,
                     const py::object& blocked) {
     PathConfig cfg;
@@ -106,6 +126,12 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("grid"), py::arg("start_x"), py::arg("start_y"), py::arg("goal_x"),
      py::arg("goal_y"), py::arg("traversal") = Traversal::KnownFree,
      py::arg("blocked") = py::none(), "(cells (N, 2) [x, y], length [m]); length inf when unreachable.");
+
+  m.def("count_visible_unknown", [](const PyGrid& g, int cx, int cy, double range) {
+    py::gil_scoped_release release;
+    return countVisibleUnknown(g.view, {cx, cy}, range);
+  }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("range"),
+     "Unknown cells in sight within range [m]: count of reveal & unknown, without the mask.");
 
   m.def("reveal", [](const PyGrid& g, int cx, int cy, double range) {
     Mask mask;

@@ -10,6 +10,15 @@ import numpy as np
 from bodyguards import core
 
 
+def _window(mask: np.ndarray) -> Tuple[slice, slice]:
+    """The bounding box of ``mask``'s set cells as a pair of slices (empty slices if none)."""
+    rows = np.flatnonzero(mask.any(axis=1))
+    cols = np.flatnonzero(mask.any(axis=0))
+    if not rows.size:
+        return slice(0, 0), slice(0, 0)
+    return slice(int(rows[0]), int(rows[-1]) + 1), slice(int(cols[0]), int(cols[-1]) + 1)
+
+
 @dataclass
 class Knowledge:
     """An agent's own map (OccupancyGrid semantics) and the adversaries it knows of.
@@ -30,6 +39,7 @@ class Knowledge:
     adversaries: Dict[int, core.Adversary] = field(default_factory=dict)
     version: int = 0
     detected: Dict[int, float] = field(default_factory=dict)
+    _risk_view: Optional[Tuple[int, core.GridMap]] = field(default=None, init=False, repr=False, compare=False)
 
     @classmethod
     def unknown_like(cls, truth: core.GridMap) -> Knowledge:
@@ -46,16 +56,23 @@ class Knowledge:
             t: the time [s].
             cleared: cells in sight within detection range, if any.
         """
-        data = self.grid.data
+        # Only the window around what was seen can change (a scan is a disc of a large grid).
+        win = _window(seen if cleared is None else seen | cleared)
+        seen = seen[win]
+        data = self.grid.data[win]
+        truth_data = truth.data[win]
         new = int(np.count_nonzero(seen & (data < 0)))
-        differs = seen & (data != truth.data)
-        np.copyto(self.stamp, t, where=seen)
+        differs = seen & (data != truth_data)
+        np.copyto(self.stamp[win], t, where=seen)
         changed = bool(differs.any())
         if changed:
-            np.copyto(data, truth.data, where=differs)
-        if cleared is not None and (cleared & ~self.cleared).any():
-            self.cleared |= cleared
-            changed = True
+            np.copyto(data, truth_data, where=differs)
+        if cleared is not None:
+            cleared = cleared[win]
+            mine = self.cleared[win]
+            if (cleared & ~mine).any():
+                mine |= cleared
+                changed = True
         if changed:
             self.version += 1
         return new
@@ -65,10 +82,19 @@ class Knowledge:
 
         Potential risk zones (``eq:TEZ``) computed on this view guard against adversaries that
         stand in mapped but uncleared space, as well as in unknown space.
+
+        Kept for the current :attr:`version` (a read-only copy): every change of the map or of
+        ``cleared`` must grow the version, as :meth:`observe` and :meth:`merge_from` do.
         """
+        kept = self._risk_view
+        if kept is not None and kept[0] == self.version:
+            return kept[1]
         data = self.grid.data.copy()
         data[~self.cleared & (data >= 0) & (data < self.grid.occupied_threshold)] = core.UNKNOWN
-        return self.grid.with_data(data)
+        data.flags.writeable = False
+        view = self.grid.with_data(data)
+        self._risk_view = (self.version, view)
+        return view
 
     def learn_adversary(self, key: int, adversary: core.Adversary, t: Optional[float] = None) -> None:
         """Records an adversary, detected at time ``t`` [s] (None: heard from another agent)."""
@@ -86,8 +112,8 @@ class Knowledge:
         """
         take = (other.stamp > self.stamp) & (other.grid.data >= 0)
         changed = int(np.count_nonzero(take & (self.grid.data != other.grid.data)))
-        self.grid.data[take] = other.grid.data[take]
-        self.stamp[take] = other.stamp[take]
+        np.copyto(self.grid.data, other.grid.data, where=take)  # as data[take] = ..., without gathering
+        np.copyto(self.stamp, other.stamp, where=take)
         newly_cleared = int(np.count_nonzero(other.cleared & ~self.cleared))
         if newly_cleared:
             self.cleared |= other.cleared

@@ -86,17 +86,19 @@ def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
 
 
 def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int
-                  ) -> Tuple[Optional[core.Frontier], float, np.ndarray]:
-    """Best frontier by ``chi(p, f, p_G)`` on ``safe``, its value [m], and the field d from ``position``."""
-    d = core.distance_field(safe, position)
+                  ) -> Tuple[Optional[core.Frontier], float]:
+    """Best frontier by ``chi(p, f, p_G)`` on ``safe`` and its value [m].
+
+    ``d`` and ``g`` are wanted at the frontiers' representatives only: searches that stop once
+    those are settled (:func:`~bodyguards.core.distances_to`).
+    """
     fronts = core.frontiers(safe, min_cluster_size=min_cluster_size)
     if not fronts:
-        return None, math.inf, d
-    g = core.distance_field(safe, goal, core.Traversal.UNKNOWN_FREE)
-    reps = np.array([f.representative_cell for f in fronts])
-    chi = d[reps[:, 1], reps[:, 0]] + g[reps[:, 1], reps[:, 0]]
+        return None, math.inf
+    reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
+    chi = core.distances_to(safe, position, reps) + core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
     k = int(np.argmin(chi))
-    return fronts[k], float(chi[k]), d
+    return fronts[k], float(chi[k])
 
 
 def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequence[core.Adversary],
@@ -116,11 +118,11 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
     estimate = math.inf
     to_goal = False
     if safe.known_free()[gy, gx]:
-        d = core.distance_field(safe, position)
-        if math.isfinite(d[gy, gx]):
-            target, estimate, to_goal = goal, float(d[gy, gx]), True
+        direct = float(core.distances_to(safe, position, np.array([[gx, gy]], dtype=np.int32))[0])
+        if math.isfinite(direct):
+            target, estimate, to_goal = goal, direct, True
     if target is None:
-        best, estimate, _ = via_estimates(safe, position, goal, params.min_cluster_size)
+        best, estimate = via_estimates(safe, position, goal, params.min_cluster_size)
         if best is None or not math.isfinite(estimate):
             return OperatorPlan((), position, math.inf, False)
         target = best.representative
@@ -141,7 +143,8 @@ def operator_step(operator, params: OperatorParams = OperatorParams()):
     """The operator's plan for the simulator's agent view (``bodyguards.agent.strategy_api``).
 
     Replans when its knowledge changed (``Knowledge.version``) or its plan ran out; otherwise
-    keeps the rest of the plan, since the same knowledge gives the same plan. Risk is judged
+    keeps the rest of the plan, since the same knowledge gives the same plan (and a waiting
+    operator with unchanged knowledge gets its last plan back, not a replan). Risk is judged
     on the cleared view: mapped but uncleared space may hide adversaries.
     """
     from bodyguards.agent.strategy_api import Plan
@@ -150,8 +153,16 @@ def operator_step(operator, params: OperatorParams = OperatorParams()):
     if operator.memory.get("version") == version and operator.plan.waypoints:
         return operator.plan
     operator.memory["version"] = version
+    # plan_operator is a function of the position, the knowledge (its version) and the goal:
+    # a waiting operator asked again on unchanged knowledge gets its last plan back.
+    key = (version, operator.position, operator.params.goal, params)
+    last = operator.memory.get("last_decision")
+    if last is not None and last[0] == key:
+        return last[1]
     decision = plan_operator(operator.position, operator.knowledge.risk_view(), operator.knowledge.adversary_list(),
                              operator.params.goal, params)
     estimate = decision.estimate if math.isfinite(decision.estimate) else None
     moving = len(decision.path) > 1 or (decision.path and math.dist(decision.path[0], operator.position) > 1e-6)
-    return Plan(decision.path, "move" if moving else "wait", decision.target, estimate)
+    plan = Plan(decision.path, "move" if moving else "wait", decision.target, estimate)
+    operator.memory["last_decision"] = (key, plan)
+    return plan
