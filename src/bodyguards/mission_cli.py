@@ -10,7 +10,7 @@ import time
 from contextlib import ExitStack
 from pathlib import Path
 
-from bodyguards.sim.engine import OUTCOMES, SimConfig
+from bodyguards.sim.config import OUTCOMES, SimConfig
 from bodyguards.sim.metrics import format_summary, summary
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.registry import METHODS

@@ -376,7 +376,8 @@ class _StraightToGoal:
 
 
 def test_a_run_that_reaches_the_goal_through_a_risk_region_is_no_success():
-    from bodyguards.sim.engine import SimConfig, Simulation
+    from bodyguards.sim.config import SimConfig
+    from bodyguards.sim.engine import Simulation
     from bodyguards.sim.metrics import summary
 
     room = ascii_grid(["#" * 20] + ["#" + "." * 18 + "#"] * 10 + ["#" * 20], resolution=0.5)

@@ -138,7 +138,8 @@ TWO_WAYS = type(TWO_WAYS)(TWO_WAYS.data, 0.2)
 
 def test_robot_that_finds_the_short_corridor_blocked_returns_and_the_operator_goes_round():
     from bodyguards import core
-    from bodyguards.sim.engine import SimConfig, Simulation
+    from bodyguards.sim.config import SimConfig
+    from bodyguards.sim.engine import Simulation
     from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 
     params = MissionParams(goal=(13.5, 0.9), detection_range=3.0)

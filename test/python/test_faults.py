@@ -11,7 +11,8 @@ import pytest
 
 from bodyguards import cli
 from bodyguards.agent.strategy_api import Plan
-from bodyguards.sim.engine import SimConfig, Simulation
+from bodyguards.sim.config import SimConfig
+from bodyguards.sim.engine import Simulation
 from bodyguards.sim.faults import FaultModel, shifted
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation

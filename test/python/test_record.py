@@ -12,7 +12,8 @@ from rosbags.rosbag1 import Reader
 
 from bodyguards import core
 from bodyguards.record.bag import MissionBag
-from bodyguards.sim.engine import SimConfig, Simulation
+from bodyguards.sim.config import SimConfig
+from bodyguards.sim.engine import Simulation
 from bodyguards.strategy.reference import ReferenceStrategy
 from bodyguards.viz import figures
 from test_sim_rules import CORRIDOR, _params

@@ -22,7 +22,7 @@ from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.links import SimulatedLinks
 from bodyguards.graph.packets import AdversaryIds, Packet, PacketError, packet_of, transform_packet
 from bodyguards.graph.sim_world import SimWorld
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.world.mission import load_mission

@@ -21,7 +21,7 @@ from bodyguards import core
 from bodyguards.agent.strategy_api import MissionParams, Plan
 from bodyguards.graph.agent import AgentRuntime
 from bodyguards.ros import marker_rules, markers
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.strategy.registry import METHODS

@@ -10,7 +10,7 @@ import pytest
 
 from bodyguards import core
 from bodyguards.graph.sim_world import SimWorld
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.world.mission import load_mission

@@ -12,7 +12,7 @@ from bodyguards import core
 from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.sim_world import SimWorld, start_mismatch
 from bodyguards.platform.stage_setup import start_poses
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.world.mission import load_mission

@@ -11,7 +11,8 @@ from bodyguards import core
 from bodyguards.agent import comm
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.strategy_api import MissionParams, Plan
-from bodyguards.sim.engine import SimConfig, Simulation
+from bodyguards.sim.config import SimConfig
+from bodyguards.sim.engine import Simulation
 from bodyguards.sim.safety import SafetyMonitor
 from bodyguards.strategy.reference import ReferenceStrategy
 from conftest import ascii_grid

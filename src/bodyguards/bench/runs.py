@@ -117,7 +117,7 @@ def run_task(world: str, method: str, robots: int, seed: int,
     mission = _mission(str(world_path(world)))
     if overrides:
         mission = dataclasses.replace(mission, **{k: float(v) for k, v in overrides.items()})
-    from bodyguards.sim.engine import SimConfig
+    from bodyguards.sim.config import SimConfig
 
     config = SimConfig(time_limit=mission.time_limit, end_on_violation=True) if end_on_violation else None
     sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots, config=config,

@@ -66,7 +66,7 @@ def safety_task(world: str, method: str, robots: int, seed: int,
         ValueError: ``world`` does not match ``seed``, an override other than ``time_limit``, or an
             unknown method.
     """
-    from bodyguards.sim.engine import SimConfig
+    from bodyguards.sim.config import SimConfig
     from bodyguards.sim.metrics import summary
     from bodyguards.sim.runner import build_simulation
     from bodyguards.strategy.registry import METHODS

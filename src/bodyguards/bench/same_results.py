@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Tuple
 
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.registry import METHODS

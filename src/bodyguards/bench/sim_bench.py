@@ -7,7 +7,7 @@ import statistics
 import time
 from pathlib import Path
 
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.registry import METHODS
 

@@ -35,7 +35,8 @@ import numpy as np
 from bodyguards import core
 from bodyguards.agent.strategy_api import Plan
 from bodyguards.graph.frames import GridGeometry, Pose2D, warp
-from bodyguards.sim.engine import UNREACHABLE, Agent, Event, Simulation
+from bodyguards.sim.config import UNREACHABLE, Agent, Event
+from bodyguards.sim.engine import Simulation
 
 GOAL_REACHED_M = 1e-3  # [m] the simulated base stops exactly on its goal
 START_TOLERANCE = 1e-3  # [m], [rad]: a tracked robot found elsewhere at the start is not where we think

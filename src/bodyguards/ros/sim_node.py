@@ -52,7 +52,7 @@ from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.ros.sim_move_base import MoveBaseServers
 from bodyguards.ros.sim_node_params import SimNodeParams, read_params
 from bodyguards.ros.sim_stage import StageRobots, robot_frames
-from bodyguards.sim.engine import SimConfig
+from bodyguards.sim.config import SimConfig
 from bodyguards.sim.metrics import format_summary, summary
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.registry import METHODS

@@ -9,7 +9,8 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.agent.strategy_api import MissionParams, Strategy
-from bodyguards.sim.engine import SimConfig, Simulation
+from bodyguards.sim.config import SimConfig
+from bodyguards.sim.engine import Simulation
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
 
