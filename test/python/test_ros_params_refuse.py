@@ -35,3 +35,15 @@ def test_the_relay_takes_the_range_from_the_briefing_only(server):
     del server["~comm_range"]
     relay = comm_relay.read_params()
     assert not hasattr(relay, "comm_range")
+
+
+def test_configs_are_read_with_their_own_defaults_and_the_nodes_bounds(server):
+    from bodyguards.graph.agent import RuntimeConfig
+
+    assert params.read_config(RuntimeConfig, ("plan_period", "event_gap")) == RuntimeConfig()
+    server["~plan_period"] = 0.001
+    with pytest.raises(params.ParamError, match=r"~plan_period: must be >= 0.01"):
+        params.read_config(RuntimeConfig, ("plan_period",), {"plan_period": 0.01})
+    server["~plan_period"] = -1.0  # the dataclass's own check, named as the parameter
+    with pytest.raises(params.ParamError, match=r"~plan_period: must be > 0"):
+        params.read_config(RuntimeConfig, ("plan_period",))

@@ -57,6 +57,7 @@ def read_params() -> MapperParams:
                   params.get("xmax", xmax, float), params.get("ymax", ymax, float))
         config = params.read_config(MapperConfig, ("resolution", "p_hit", "p_miss", "p_min", "p_max", "occupied_above",
                                                    "free_below", "trinary", "grow_margin"),
+                                    {"resolution": 1e-6, "grow_margin": 0.0},
                                     max_usable_range=max_range if max_range > 0 else math.inf, extent=extent)
     except params.ParamError:
         raise

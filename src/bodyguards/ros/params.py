@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from typing import Any, Optional, Sequence
+from typing import Any, Dict, Optional, Sequence
 
 import rospy
 import tf2_ros
@@ -61,12 +61,13 @@ def get(name: str, default: Any, kind: type = float, minimum: Optional[float] = 
 _KINDS = {"float": float, "int": int, "bool": bool, "str": str}
 
 
-def read_config(cls: type, names: Sequence[str], **given: Any) -> Any:
+def read_config(cls: type, names: Sequence[str], minimums: Optional[Dict[str, float]] = None, **given: Any) -> Any:
     """A config dataclass with each field of ``names`` read from ``~<field>``.
 
     Each default is the dataclass's own (declared once, next to what it configures); the
     parameter's type is the field's annotation (float, int, bool or str). Fields in ``given``
-    are taken as they are; the rest keep their defaults.
+    are taken as they are; the rest keep their defaults. ``minimums`` are the node's own lower
+    bounds on some of them (checked as :func:`get` checks them).
 
     Raises:
         ParamError: naming the parameter, for a wrong type or a value the dataclass refuses.
@@ -78,7 +79,7 @@ def read_config(cls: type, names: Sequence[str], **given: Any) -> Any:
         kind = _KINDS.get(f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")) if f else None
         if f is None or kind is None or f.default is dataclasses.MISSING:
             raise TypeError(f"{cls.__name__}.{name}: not a plain field with a default")
-        values[name] = get(name, f.default, kind)
+        values[name] = get(name, f.default, kind, minimum=(minimums or {}).get(name))
     try:
         return cls(**values)
     except ValueError as err:  # the dataclass's own check names the field, which is the parameter

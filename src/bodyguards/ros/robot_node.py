@@ -82,7 +82,9 @@ def read_params() -> RobotNodeParams:
         goal_tolerance=params.get("goal_tolerance", 0.15, float, minimum=0.0),
         lookahead=params.get("lookahead", 1.0, float, minimum=0.0),
         startup_timeout=params.get("startup_timeout", 60.0, float, minimum=0.0),
-        runtime=params.read_config(RuntimeConfig, ("plan_period", "packet_period", "contact_timeout", "event_gap")),
+        runtime=params.read_config(RuntimeConfig, ("plan_period", "packet_period", "contact_timeout", "event_gap"),
+                                   {"plan_period": 0.01, "packet_period": 0.01, "contact_timeout": 0.01,
+                                    "event_gap": 0.0}),
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
     )
