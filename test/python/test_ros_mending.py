@@ -1,18 +1,25 @@
-"""Subscriptions that mend themselves (bodyguards.ros.mending): when a subscription is short of the
-publishers the master lists."""
+"""Subscriptions that mend themselves (bodyguards.ros.mending): which publishers a subscription
+holds no live connection to. The whole mending, on a real master, is rostest ``mending.test``."""
 
-from bodyguards.ros.mending import publishers_by_topic, short_of_publishers
+from bodyguards.ros.mending import publishers_by_topic, unconnected
 
-
-def test_a_subscription_with_fewer_connections_than_listed_publishers_is_short():
-    assert short_of_publishers(["/robot_0/robot_node"], 0, "/comm_relay")
-    assert not short_of_publishers(["/robot_0/robot_node"], 1, "/comm_relay")
-    assert short_of_publishers(["/a", "/b"], 1, "/me")
+RELAY = "http://host:4001/"
+SIM = "http://host:4002/"
 
 
-def test_no_publisher_or_only_this_node_itself_is_not_short():
-    assert not short_of_publishers([], 0, "/comm_relay")
-    assert not short_of_publishers(["/comm_relay"], 0, "/comm_relay")
+def test_a_publisher_without_a_connection_is_unconnected():
+    assert unconnected([RELAY], []) == [RELAY]
+    assert unconnected([RELAY, SIM], [(SIM, False)]) == [RELAY]
+
+
+def test_a_connection_that_is_done_counts_as_none():
+    assert unconnected([RELAY], [(RELAY, True)]) == [RELAY]
+    assert unconnected([RELAY], [(RELAY, True), (RELAY, False)]) == []
+
+
+def test_a_live_or_still_connecting_connection_is_enough():
+    assert unconnected([RELAY, SIM], [(RELAY, False), (SIM, False)]) == []
+    assert unconnected([], [(RELAY, True)]) == []
 
 
 def test_the_masters_system_state_gives_publishers_by_topic():

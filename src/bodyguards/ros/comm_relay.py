@@ -43,7 +43,7 @@ from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, Link
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
-from bodyguards.ros.mending import Mender
+from bodyguards.ros.mending import mend_subscriptions
 
 
 @dataclass(frozen=True)
@@ -167,10 +167,9 @@ class CommRelay:
         self.pub_markers = rospy.Publisher("comm/link_markers", MarkerArray, queue_size=1, latch=True)
         self.inboxes = {name: rospy.Publisher(p.inbox.format(name=name), InfoPacket, queue_size=8)
                         for name in p.receivers}
-        self.mender = Mender()  # an outbox not connected is an agent never heard
         for name in p.agents:
             topic = p.outbox.format(name=name)
-            self.mender.subscribe(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
+            rospy.Subscriber(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "comm_relay", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.link_period), self.tick)
         rospy.loginfo("comm_relay: %s mode, agents %s, delivering to %s%s%s", p.mode, ", ".join(p.agents),
@@ -357,6 +356,7 @@ class CommRelay:
 def main() -> int:
     """Entry point of ``scripts/comm_relay``."""
     rospy.init_node("comm_relay")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         relay = CommRelay(read_params())
     except params.ParamError as err:

@@ -28,6 +28,7 @@ from sensor_msgs.msg import LaserScan
 from bodyguards.platform.log_odds_mapper import LogOddsMapper, MapperConfig
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
+from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.platform_util import lookup_pose
 
 LATTICE_TIMEOUT_S = 10.0  # [s wall] waiting for ~lattice_frame on tf
@@ -183,6 +184,7 @@ class MapperNode:
 def main() -> int:
     """Entry point of ``scripts/mapper_node``."""
     rospy.init_node("mapper")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         MapperNode(read_params())
     except params.ParamError as err:

@@ -38,6 +38,7 @@ from bodyguards.platform.pure_pursuit import PursuitConfig
 from bodyguards.platform.stage_setup import SCOUT_MINI
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
+from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.platform_util import compose, lookup_pose
 from bodyguards.srv import PlanPath, PlanPathRequest
 
@@ -279,6 +280,7 @@ class NavigatorNode:
 def main() -> int:
     """Entry point of ``scripts/navigator_node``."""
     rospy.init_node("move_base")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         NavigatorNode(read_params())
     except params.ParamError as err:

@@ -29,7 +29,7 @@ from bodyguards.msg import InfoPacket, PlanningTimes
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
-from bodyguards.ros.mending import Mender
+from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.strategy.operator import OperatorParams, safe_operator_map
 from bodyguards.strategy.registry import METHODS
@@ -98,8 +98,7 @@ class OperatorNode:
         self.rejects = RejectCounter()
         self.pub_times = rospy.Publisher(PLANNING_TIMES_TOPIC, PlanningTimes, queue_size=8)
         self.timing_outbox = TimingOutbox(self.runtime.timings)
-        self.mender = Mender()  # packets_in must never go unheard
-        self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
@@ -212,6 +211,7 @@ class OperatorNode:
 def main() -> int:
     """Entry point of ``scripts/operator_node``."""
     rospy.init_node("operator_node")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         OperatorNode(read_params())
     except params.ParamError as err:

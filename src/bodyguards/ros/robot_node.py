@@ -35,7 +35,7 @@ from bodyguards.msg import AdversaryArray, InfoPacket, PlanningTimes, RobotPlan
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
-from bodyguards.ros.mending import Mender
+from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.strategy.registry import METHODS
 
@@ -124,8 +124,7 @@ class RobotNode:
         rospy.Subscriber(p.map_topic, OccupancyGrid, self.on_map, queue_size=1)
         rospy.Subscriber(p.detections_topic, AdversaryArray, self.on_detections, queue_size=4)
         self.packet_topic = rospy.resolve_name("packets_in")
-        self.mender = Mender()  # packets_in must never go unheard
-        self.mender.subscribe("packets_in", InfoPacket, self.on_packet, queue_size=16)
+        rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, p.name, p.diagnostics_period)
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("%s: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.name, p.method, p.map_frame,
@@ -278,6 +277,7 @@ class RobotNode:
 def main() -> int:
     """Entry point of ``scripts/robot_node``."""
     rospy.init_node("robot_node")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         node = RobotNode(read_params())
     except params.ParamError as err:

@@ -48,6 +48,7 @@ from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, 
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
+from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.ros.sim_move_base import MoveBaseServers
 from bodyguards.ros.sim_node_params import SimNodeParams, read_params
@@ -362,6 +363,7 @@ class SimNode:
 def main() -> int:
     """Entry point of ``scripts/sim_node``."""
     rospy.init_node("sim_node")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         node = SimNode(read_params())
     except params.ParamError as err:

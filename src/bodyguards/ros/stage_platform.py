@@ -41,6 +41,7 @@ from bodyguards.platform.stage_setup import RobotSpec, StageSetup, load_setup
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
+from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.sim.faults import FaultModel
 from bodyguards.world.faults import FaultSpec
 
@@ -299,6 +300,7 @@ class StagePlatform:
 def main() -> int:
     """Entry point of ``scripts/stage_sim``."""
     rospy.init_node("stage_sim")
+    mend_subscriptions()  # every subscription, tf's and /clock too, stays connected
     try:
         p = read_params()
         node = StagePlatform(build_setup(p), p)
