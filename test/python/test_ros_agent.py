@@ -1,4 +1,4 @@
-"""An agent's side of the graph (bodyguards.graph.agent), and the whole graph in one process.
+"""An agent's side of the graph (bodyguards.agent.runtime), and the whole graph in one process.
 
 The last test wires sim world, agent runtimes and the relay's decision together the way the
 ROS nodes do (each agent in its own frame, packets only while eq:com holds, robots driven
@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 
 from bodyguards import core
+from bodyguards.agent.following import next_goal
+from bodyguards.agent.frames import GridGeometry
+from bodyguards.agent.packets import AdversaryIds, Packet, PacketError, packet_of, transform_packet
+from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
 from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
-from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
-from bodyguards.graph.following import next_goal
-from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.links import SimulatedLinks
-from bodyguards.graph.packets import AdversaryIds, Packet, PacketError, packet_of, transform_packet
 from bodyguards.graph.sim_world import SimWorld
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation

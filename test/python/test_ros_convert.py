@@ -14,8 +14,8 @@ import pytest
 from bodyguards.msg import InfoPacket
 
 from bodyguards import core
+from bodyguards.agent.packets import Packet, PacketError
 from bodyguards.agent.strategy_api import OperatorNews, Plan
-from bodyguards.graph.packets import Packet, PacketError
 from bodyguards.ros import convert
 
 

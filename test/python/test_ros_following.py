@@ -1,10 +1,10 @@
-"""Following a plan with a navigation stack (bodyguards.graph.following)."""
+"""Following a plan with a navigation stack (bodyguards.agent.following)."""
 
 from __future__ import annotations
 
 import pytest
 
-from bodyguards.graph.following import corners, next_goal, remaining
+from bodyguards.agent.following import corners, next_goal, remaining
 
 STRAIGHT = [(float(x), 0.5) for x in range(1, 6)]
 

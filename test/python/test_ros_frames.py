@@ -1,4 +1,4 @@
-"""Frames and map warping of the ROS graph (bodyguards.graph.frames), without ROS."""
+"""Frames and map warping of the ROS graph (bodyguards.agent.frames), without ROS."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bodyguards import core
-from bodyguards.graph.frames import (
+from bodyguards.agent.frames import (
     GridGeometry,
     Pose2D,
     bounding_geometry,

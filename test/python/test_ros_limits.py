@@ -11,9 +11,9 @@ import math
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 
+from bodyguards.agent.packets import PacketError
 from bodyguards.graph import limits
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
-from bodyguards.graph.packets import PacketError
 from bodyguards.ros import convert, diagnostics
 from test_ros_convert import _broken, packet, wire
 

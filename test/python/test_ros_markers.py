@@ -18,8 +18,8 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from bodyguards import core
+from bodyguards.agent.runtime import AgentRuntime
 from bodyguards.agent.strategy_api import MissionParams, Plan
-from bodyguards.graph.agent import AgentRuntime
 from bodyguards.ros import marker_rules, markers
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation

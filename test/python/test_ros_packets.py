@@ -1,4 +1,4 @@
-"""Packets between agents (bodyguards.graph.packets): made, moved between frames, merged."""
+"""Packets between agents (bodyguards.agent.packets): made, moved between frames, merged."""
 
 from __future__ import annotations
 
@@ -8,10 +8,9 @@ import numpy as np
 import pytest
 
 from bodyguards import core
+from bodyguards.agent.frames import GridGeometry, Pose2D
 from bodyguards.agent.knowledge import Knowledge
-from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
-from bodyguards.graph.frames import GridGeometry, Pose2D
-from bodyguards.graph.packets import (
+from bodyguards.agent.packets import (
     AdversaryIds,
     Packet,
     PacketError,
@@ -19,6 +18,7 @@ from bodyguards.graph.packets import (
     packet_of,
     transform_packet,
 )
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
 from conftest import ascii_grid
 
 PARAMS = MissionParams(goal=(5.5, 1.5), detection_range=3.0, robots=2)

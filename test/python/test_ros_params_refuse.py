@@ -38,7 +38,7 @@ def test_the_relay_takes_the_range_from_the_briefing_only(server):
 
 
 def test_configs_are_read_with_their_own_defaults_and_the_nodes_bounds(server):
-    from bodyguards.graph.agent import RuntimeConfig
+    from bodyguards.agent.runtime import RuntimeConfig
 
     assert params.read_config(RuntimeConfig, ("plan_period", "event_gap")) == RuntimeConfig()
     server["~plan_period"] = 0.001

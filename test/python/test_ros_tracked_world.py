@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from bodyguards import core
-from bodyguards.graph.frames import Pose2D
+from bodyguards.agent.frames import Pose2D
 from bodyguards.graph.sim_world import SimWorld, start_mismatch
 from bodyguards.platform.stage_setup import start_poses
 from bodyguards.sim.config import SimConfig

@@ -21,7 +21,7 @@ import threading
 from dataclasses import dataclass
 from typing import Dict, Iterable, Optional, Tuple
 
-from bodyguards.graph.packets import PacketError
+from bodyguards.agent.packets import PacketError
 
 REASONS = ("size", "nan", "too_large", "future", "other")
 MAX_SENDERS = 64  # distinct senders counted one by one; further ones share OTHER_SENDERS

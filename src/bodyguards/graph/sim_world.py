@@ -33,8 +33,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.frames import GridGeometry, Pose2D, warp
 from bodyguards.agent.strategy_api import Plan
-from bodyguards.graph.frames import GridGeometry, Pose2D, warp
 from bodyguards.sim.config import UNREACHABLE, Agent, Event
 from bodyguards.sim.engine import Simulation
 

@@ -32,13 +32,13 @@ import tf2_ros
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
+from bodyguards.agent.frames import GridGeometry
 from bodyguards.agent.names import OPERATOR, is_agent, robot_name
+from bodyguards.agent.packets import Packet, PacketError, transform_packet
 from bodyguards.agent.schedule import EVENT_GAP_S
 from bodyguards.graph.briefing import resolve_mission
-from bodyguards.graph.frames import GridGeometry
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, RelayFaults, SimulatedLinks
-from bodyguards.graph.packets import Packet, PacketError, transform_packet
 from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, LinkState
 from bodyguards.ros import convert, markers, params
 from bodyguards.ros.convert import caller

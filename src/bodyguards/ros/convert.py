@@ -20,11 +20,11 @@ from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, TransformSta
 from nav_msgs.msg import OccupancyGrid, Path
 
 from bodyguards import core
+from bodyguards.agent.frames import Pose2D
+from bodyguards.agent.packets import Packet, PacketError
 from bodyguards.agent.strategy_api import OperatorNews, Plan
 from bodyguards.graph import limits
-from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits
-from bodyguards.graph.packets import Packet, PacketError
 from bodyguards.msg import Adversary, AdversaryArray, Appointment, InfoPacket, RobotPlan
 
 

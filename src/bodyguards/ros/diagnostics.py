@@ -13,8 +13,8 @@ from typing import Callable
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
+from bodyguards.agent.packets import PacketError
 from bodyguards.graph.limits import DiagnosticSummary, RejectCounter, reason_of
-from bodyguards.graph.packets import PacketError
 from bodyguards.ros import convert
 
 TOPIC = "/diagnostics"

@@ -21,8 +21,8 @@ from nav_msgs.msg import OccupancyGrid, Path
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
-from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
-from bodyguards.graph.frames import Pose2D
+from bodyguards.agent.frames import Pose2D
+from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
 from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.planning_times import TimingOutbox
 from bodyguards.msg import InfoPacket, PlanningTimes

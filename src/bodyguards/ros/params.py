@@ -10,9 +10,9 @@ from typing import Any, Dict, Optional, Sequence
 import rospy
 import tf2_ros
 
+from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
-from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.limits import PacketLimits
 from bodyguards.ros.convert import pose2d_of_transform, transform_msg
 

@@ -26,9 +26,9 @@ from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
-from bodyguards.graph.agent import AgentRuntime, RuntimeConfig
-from bodyguards.graph.following import next_goal
-from bodyguards.graph.frames import Pose2D
+from bodyguards.agent.following import next_goal
+from bodyguards.agent.frames import Pose2D
+from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
 from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.planning_times import TimingOutbox
 from bodyguards.msg import AdversaryArray, InfoPacket, PlanningTimes, RobotPlan

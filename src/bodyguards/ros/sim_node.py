@@ -39,9 +39,9 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, String
 
 from bodyguards import core
+from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.names import robot_index
 from bodyguards.graph import briefing
-from bodyguards.graph.frames import Pose2D
 from bodyguards.graph.planning_times import add_report, check_report
 from bodyguards.graph.sim_world import SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes

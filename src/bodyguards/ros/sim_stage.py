@@ -19,7 +19,7 @@ from typing import Dict, List, Sequence
 import rospy
 from nav_msgs.msg import OccupancyGrid, Odometry
 
-from bodyguards.graph.frames import Pose2D
+from bodyguards.agent.frames import Pose2D
 from bodyguards.graph.sim_world import SimWorld, start_mismatch
 from bodyguards.platform.stage_setup import start_poses
 from bodyguards.ros import convert, params

@@ -1,4 +1,4 @@
-"""The operator's runtime (``graph/agent.py``) behind the page: what ``operator_node`` serves.
+"""The operator's runtime (``agent/runtime.py``) behind the page: what ``operator_node`` serves.
 
 ROS-free: the node hands it each delivered packet (:meth:`RuntimeTablet.heard`) and, on each
 tick, the runtime's view (:meth:`RuntimeTablet.publish`); it reads the page's pause from
@@ -57,7 +57,7 @@ class RuntimeTablet:
         return self.controls.paused
 
     def heard(self, t: float, packet) -> None:
-        """A packet delivered to the operator at ``t`` [s] (a ``graph.packets.Packet``)."""
+        """A packet delivered to the operator at ``t`` [s] (a ``agent.packets.Packet``)."""
         if packet.sender not in self.names:
             return
         before = self.robots.reports.get(packet.sender)

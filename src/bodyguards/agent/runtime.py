@@ -16,13 +16,11 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.following import remaining
+from bodyguards.agent.frames import GridGeometry, Pose2D, union_geometry, warp
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.names import OPERATOR, robot_index
-from bodyguards.agent.schedule import EVENT_GAP_S, EXCHANGE_PERIOD_S, ROBOT_PLAN_PERIOD_S
-from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
-from bodyguards.graph.following import remaining
-from bodyguards.graph.frames import GridGeometry, Pose2D, union_geometry, warp
-from bodyguards.graph.packets import (
+from bodyguards.agent.packets import (
     AdversaryIds,
     Packet,
     PacketError,
@@ -31,6 +29,8 @@ from bodyguards.graph.packets import (
     packet_of,
     reframe_knowledge,
 )
+from bodyguards.agent.schedule import EVENT_GAP_S, EXCHANGE_PERIOD_S, ROBOT_PLAN_PERIOD_S
+from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan, Strategy
 
 MAX_UNACKED = 16  # a robot's packets kept for the operator's ack (at 2 s apart: the last 32 s)
 

@@ -16,10 +16,10 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from bodyguards import core
+from bodyguards.agent.frames import GridGeometry, Pose2D, bounding_geometry, transform_points, warp
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.names import OPERATOR, is_agent
 from bodyguards.agent.strategy_api import AgentView, OperatorNews, PeerNews, Plan
-from bodyguards.graph.frames import GridGeometry, Pose2D, bounding_geometry, transform_points, warp
 
 _SIM_ADVERSARY = re.compile(r"^adv_([0-9]+)$")
 _FREE_KEYS = 1 << 20  # keys of adversaries with names not of the form adv_<k>
