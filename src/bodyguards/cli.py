@@ -7,6 +7,7 @@ import sys
 
 from bodyguards import __version__
 from bodyguards.bench import options
+from bodyguards.sim.config import LINK_MODELS, SimConfig
 
 # `bodyguards bench SUITE` -> the module in bodyguards.bench whose main(args) runs it (imported on use).
 BENCH_MODULES = {"core": "core_bench", "sim": "sim_bench", "table1": "table1", "safety": "safety_bench",
@@ -89,6 +90,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--time-limit", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
     run.add_argument("--end-on-violation", action="store_true",
                      help="end the mission 'violated' at the operator's first safety violation")
+    run.add_argument("--link", choices=LINK_MODELS, default=SimConfig.link,
+                     help="what agents in contact hear of each other: ideal (both ways at once) or packets "
+                          "(one-way packets, as the ROS graph sends them; docs/simulator.md)")
+    run.add_argument("--latency", type=options.seconds, default=SimConfig.latency, metavar="S",
+                     help="with --link packets: a packet's time in flight [s]")
     run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")

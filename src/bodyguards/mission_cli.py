@@ -128,7 +128,8 @@ def run_main(args) -> int:
             print(f"error: --time-limit: must be > 0, got {args.time_limit:g}", file=sys.stderr)
             return 1
         mission = dataclasses.replace(mission, time_limit=float(args.time_limit))
-    config = SimConfig(time_limit=mission.time_limit, end_on_violation=bool(getattr(args, "end_on_violation", False)))
+    config = SimConfig(time_limit=mission.time_limit, end_on_violation=bool(getattr(args, "end_on_violation", False)),
+                       link=getattr(args, "link", SimConfig.link), latency=getattr(args, "latency", SimConfig.latency))
     try:
         sim = build_simulation(mission, strategy, seed=args.seed, robots=args.robots,
                                comm_range=args.comm_range, operator_speed=args.operator_speed,

@@ -1,9 +1,11 @@
-"""One agent's side of the ROS graph, without ROS: its knowledge, plan and packets.
+"""One agent's loop, without ROS: its knowledge, planning schedule, plan and packets.
 
-A robot node or the operator node holds one :class:`AgentRuntime` and feeds it what arrives
-(its own SLAM map and detections, its pose, packets the relay delivered); the runtime calls
-the same strategy as the embedded simulator, on the same :class:`AgentView`, with the time as
-an argument, and says which packet to send when.
+Every agent runs in one :class:`AgentRuntime`: each simulated agent of the embedded simulator
+(``sim/engine.py``, which feeds it its sensing and, through its link model, what it hears),
+and each robot node and the operator node of the ROS graph (fed its own SLAM map and
+detections, its pose and the packets the relay delivered). The runtime keeps the planning
+schedule, calls the strategy on its :class:`AgentView` with the time as an argument, records
+the modes, estimates and planning times, takes packets in and says which packet to send when.
 """
 
 from __future__ import annotations
@@ -43,7 +45,8 @@ class RuntimeConfig:
         plan_period: a robot's planning period [s] (the operator replans every
             ``MissionParams.replan_period``); a robot without waypoints plans at every tick.
         packet_period: [s] between the agent's packets to whoever is in contact.
-        contact_timeout: an agent heard from within this [s] is in contact.
+        contact_timeout: an agent heard from within this [s] is in contact (0: heard at this
+            very time, the embedded simulator's ideal link, which hears every step).
         event_gap: a contact after this long [s] apart is a new meeting: both robots replan.
         waypoint_tolerance: a plan's last waypoint is done within this [m].
         sense_step: recompute the cleared cells after moving this far [m].
@@ -57,11 +60,12 @@ class RuntimeConfig:
     sense_step: float = 0.05
 
     def __post_init__(self) -> None:
-        for name in ("plan_period", "packet_period", "contact_timeout", "waypoint_tolerance", "sense_step"):
+        for name in ("plan_period", "packet_period", "waypoint_tolerance", "sense_step"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
-        if not self.event_gap >= 0:
-            raise ValueError(f"event_gap: must be >= 0, got {self.event_gap}")
+        for name in ("contact_timeout", "event_gap"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{name}: must be >= 0, got {getattr(self, name)}")
 
 
 def _unknown(geometry: GridGeometry, occupied_threshold: int) -> Knowledge:
@@ -90,9 +94,11 @@ class AgentRuntime:
         self.config = config or RuntimeConfig()
         self.frame = frame
         self.view: Optional[AgentView] = None
-        self.position: Optional[core.Point] = None
+        self._position: Optional[core.Point] = None
         self.ids = AdversaryIds()
         self.timings: Dict[str, List[float]] = {}
+        self.modes: List[Tuple[float, str]] = []  # (t, mode) at each change of the plan's mode
+        self.estimates: List[Tuple[float, float]] = []  # (t, the plan's estimated distance to go [m])
         self._seq = 0
         self._next_plan = -math.inf
         self._next_packet = -math.inf
@@ -107,6 +113,39 @@ class AgentRuntime:
     def is_operator(self) -> bool:
         """True for the operator."""
         return self.index < 0
+
+    @property
+    def position(self) -> Optional[core.Point]:
+        """The agent's position [m] in its frame (its view's, once it has one); None before any pose."""
+        return self.view.position if self.view is not None else self._position
+
+    @position.setter
+    def position(self, position: core.Point) -> None:
+        self._position = position
+        if self.view is not None:
+            self.view.position = position
+
+    def begin(self, position: core.Point, knowledge: Knowledge) -> AgentView:
+        """Starts the agent at ``position`` [m] with ``knowledge`` (the embedded simulator's
+        agents start with a map of the whole world, all unknown); returns its view."""
+        self._position = position
+        self.view = AgentView(self.name, self.index, position, knowledge, self.params)
+        return self.view
+
+    def hear(self, name: str, t: float) -> None:
+        """Agent ``name`` is in contact at time ``t`` [s] (the ideal link's exchange)."""
+        self._heard[name] = t
+
+    def plan_now(self, t: float) -> None:
+        """Plans at the next :meth:`plan` call at ``t`` [s] or later (new information)."""
+        self._next_plan = t
+
+    def fail(self, t: float) -> None:
+        """The robot fails at ``t`` [s]: it stops for good, plans no more, and falls silent."""
+        if self.view is not None:
+            self.view.plan = Plan((), "failed")
+        self.modes.append((t, "failed"))
+        self._next_plan = self._next_packet = math.inf
 
     # ---- geometry ---------------------------------------------------------------------
     def _ensure(self, geometry: GridGeometry, occupied_threshold: int = 50) -> None:
@@ -304,6 +343,10 @@ class AgentRuntime:
         self._next_plan = t + (self.params.replan_period if self.is_operator else self.config.plan_period)
         changed = plan != view.plan
         view.plan = plan
+        if self.is_operator and plan.estimate is not None:
+            self.estimates.append((t, plan.estimate))
+        if not self.modes or self.modes[-1][1] != plan.mode:
+            self.modes.append((t, plan.mode))
         return plan if changed else None
 
     def outgoing(self, t: float) -> Optional[Packet]:

@@ -76,6 +76,14 @@ def metres(text: str) -> float:
     return value
 
 
+def seconds(text: str) -> float:
+    """A finite number of seconds >= 0."""
+    value = float(text)
+    if not (value >= 0.0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 [s], got {text}")
+    return value
+
+
 def add_sweep_arguments(parser: argparse.ArgumentParser, seeds: int, out: str) -> None:
     """``--seeds --workers --scheduler --out``, as every sweep takes them."""
     positive = positive_int

@@ -1,19 +1,24 @@
-"""The simulation loop (``alg:online`` in the embedded simulator)."""
+"""The simulation loop (``alg:online`` in the embedded simulator): a world, one agent runtime per
+agent, and a link model between them.
+
+The world is this module: ground truth, sensing and detection, motion, failures, safety and
+the mission's end. Each agent plans in its own :class:`~bodyguards.agent.runtime.AgentRuntime`
+(the ROS nodes run the same one); what agents in contact hear of each other is the link
+model's (:mod:`bodyguards.sim.links`: ``ideal`` or ``packets``).
+"""
 
 from __future__ import annotations
 
 import math
-import time
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from bodyguards import core
-from bodyguards.agent import comm
-from bodyguards.agent.contacts import ContactClock, event_kind
 from bodyguards.agent.knowledge import Knowledge
-from bodyguards.agent.names import robot_name
-from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, PeerNews, Plan, Strategy
+from bodyguards.agent.names import OPERATOR, robot_name
+from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
+from bodyguards.agent.strategy_api import MissionParams, Plan, Strategy
 from bodyguards.sim.config import (
     GOAL_TOLERANCE,
     REACHED,
@@ -26,6 +31,7 @@ from bodyguards.sim.config import (
     SimConfig,
 )
 from bodyguards.sim.faults import FaultModel, cell_shift, registered_scan
+from bodyguards.sim.links import make_link
 from bodyguards.sim.safety import SafetyMonitor
 
 
@@ -66,21 +72,13 @@ class Simulation:
         self.find_time: Optional[float] = None
         self.reach_time: Optional[float] = None
         self.status: Optional[str] = None
-        self._last_exchange: Dict[Tuple[str, str], float] = {}
-        self._in_contact: Dict[Tuple[str, str], bool] = {}
-        self._contacts = ContactClock(self.config.event_gap)
-        self.operator = Agent(AgentView("operator", -1, start, Knowledge.unknown_like(truth), params),
-                              params.operator_speed)
-        self.robots = [
-            Agent(AgentView(robot_name(i), i, p, Knowledge.unknown_like(truth), params), params.robot_speed,
-                  turn_rate=params.turn_rate)
-            for i, p in enumerate(robot_starts)
-        ]
+        self.operator = Agent(self._runtime(OPERATOR, start), params.operator_speed)
+        self.robots = [Agent(self._runtime(robot_name(i), p), params.robot_speed, turn_rate=params.turn_rate)
+                       for i, p in enumerate(robot_starts)]
+        self.link = make_link(self)
         self.listeners: List[Callable[[Simulation], None]] = []
         # (t, explored area by robots [m2], area known to the operator [m2])
         self.history: List[Tuple[float, float, float]] = []
-        # (t, the operator's estimated remaining distance to the goal [m])
-        self.estimates: List[Tuple[float, float]] = []
         self._next_history = 0.0
         self._resting_since: Optional[float] = None  # the operator has not moved since [s]
         # The operator's own pause (the tablet's pause button): while True it does not move.
@@ -88,7 +86,23 @@ class Simulation:
         self.operator_held = False
         self.longest_rest = 0.0  # the operator's longest time at rest short of the goal [s]
 
-    # ---- sensing and communication -------------------------------------------------
+    def _runtime(self, name: str, position: core.Point) -> AgentRuntime:
+        """An agent's runtime, on a map of the whole world (all unknown) at ``position``."""
+        config = self.config
+        # The ideal link hears every step: in contact means heard at this very step.
+        timing = RuntimeConfig(plan_period=config.robot_plan_period, packet_period=config.exchange_period,
+                               contact_timeout=0.0 if config.link == "ideal" else RuntimeConfig.contact_timeout,
+                               event_gap=config.event_gap)
+        runtime = AgentRuntime(name, self.params, self.strategy, timing)
+        runtime.begin(position, Knowledge.unknown_like(self.truth))
+        return runtime
+
+    @property
+    def estimates(self) -> List[Tuple[float, float]]:
+        """(t, the operator's estimated remaining distance to the goal [m]) at each of its plans."""
+        return self.operator.runtime.estimates
+
+    # ---- sensing -----------------------------------------------------------------------
     def sense(self, robot: Agent) -> None:
         """``robot``'s sensing at its pose: the cells it sees, the adversaries it detects."""
         view = robot.view
@@ -126,60 +140,6 @@ class Simulation:
         res = self.truth.resolution
         return core.Adversary((x + shift[0] * res, y + shift[1] * res), adversary.risk_range)
 
-    def _exchange(self, a: Agent, b: Agent) -> None:
-        key = (a.view.name, b.view.name)
-        contact = comm.in_contact(self.truth, a.view.position, b.view.position, self.params.comm_range)
-        was = self._in_contact.get(key, False)
-        self._in_contact[key] = contact
-        if not contact:
-            return
-        due = not (was and self.t - self._last_exchange.get(key, -math.inf) < self.config.exchange_period)
-        if due and self.faults.exchange_lost():
-            return  # nothing got through; retried at the next step while still in contact
-        a.view.contacts.add(b.view.name)
-        b.view.contacts.add(a.view.name)
-        # Radios flicker at the edge of range: a contact is a new event only after a real gap.
-        new_event = self._contacts.contact(key, self.t)
-        if not due:
-            return
-        self._last_exchange[key] = self.t
-        operator_involved = b is self.operator
-        if new_event:
-            kind = event_kind(key)
-            rule = ""
-            if operator_involved:
-                returning = a.view.plan.mode in ("return", "wait")
-                rule = a.view.memory.get("return_rule", "contact") if returning else "contact"
-            self.events.append(Event(self.t, kind, key, a.view.position, rule))
-        if operator_involved:
-            changed = b.view.knowledge.merge_from(a.view.knowledge)  # the operator learns only from robots
-            a.view.knowledge.merge_from(b.view.knowledge)
-            a.view.last_operator_contact = self.t
-            # What the operator now holds, before the robot senses more: the robot's next plan
-            # may come a step or more later.
-            a.view.shared_version = a.view.knowledge.version
-            a.view.shared_view = a.view.knowledge.risk_view()
-            a.view.operator_news = OperatorNews(self.t, b.view.position, b.view.plan)
-            if changed:
-                b.next_plan = self.t  # new information: replan now
-        else:
-            a.view.knowledge.merge_from(b.view.knowledge)
-            b.view.knowledge.merge_from(a.view.knowledge)
-            newest = max((n for n in (a.view.operator_news, b.view.operator_news) if n is not None),
-                         key=lambda n: n.time, default=None)
-            a.view.operator_news = b.view.operator_news = newest
-            # last_operator_contact stays each robot's own: news relayed by a peer says nothing
-            # of what the operator was given of this robot's map.
-            for me, other in ((a, b), (b, a)):
-                me.view.peer_plans[other.view.name] = (self.t, other.view.plan)
-                me.view.peers[other.view.name] = PeerNews(self.t, other.view.position, other.view.plan,
-                                                           dict(other.view.appointments))
-                for name, (when, plan) in other.view.peer_plans.items():
-                    if name != me.view.name and when > me.view.peer_plans.get(name, (-math.inf, None))[0]:
-                        me.view.peer_plans[name] = (when, plan)
-            if new_event:
-                a.next_plan = b.next_plan = self.t  # a meeting: both plan now, from the same knowledge
-
     # ---- motion --------------------------------------------------------------------
     def move(self, agent: Agent, dt: float) -> None:
         """Moves ``agent`` along its plan for ``dt`` [s] at its speed and turn-rate limits."""
@@ -211,44 +171,29 @@ class Simulation:
             agent.distance += step
             if step >= dist - 1e-9:
                 waypoints.pop(0)
-        view.position = (x, y)
+        agent.runtime.position = (x, y)
         view.plan = Plan(tuple(waypoints), view.plan.mode, view.plan.target)
 
     # ---- planning ------------------------------------------------------------------
-    def _plan(self, agent: Agent, robot: bool) -> None:
-        t0 = time.perf_counter()
-        plan = (self.strategy.plan_robot if robot else self.strategy.plan_operator)(self.t, agent.view)
-        self.timings["robot_cycle" if robot else "operator"].append((time.perf_counter() - t0) * 1e3)
-        for kind, samples in agent.view.memory.pop("timings", {}).items():
+    def _plan(self, agent: Agent) -> None:
+        """The agent's runtime plans if due; its planning times join the mission's."""
+        runtime = agent.runtime
+        runtime.plan(self.t)
+        for kind, samples in runtime.timings.items():
             self.timings.setdefault(kind, []).extend(samples)
-        agent.view.plan = plan
-        if not robot and plan.estimate is not None:
-            self.estimates.append((self.t, plan.estimate))
-        if not agent.modes or agent.modes[-1][1] != plan.mode:
-            agent.modes.append((self.t, plan.mode))
-        period = self.config.robot_plan_period if robot else self.params.replan_period
-        agent.next_plan = self.t + period
+        runtime.timings.clear()
 
     # ---- the loop ------------------------------------------------------------------
     def step(self) -> None:
         """Advances the mission by one step."""
         dt = self.config.dt
-        for agent in [self.operator, *self.robots]:
-            agent.view.contacts = set()
         self.apply_failures()
         working = self.working_robots()
         for r in working:
             self.sense(r)
-        for r in working:
-            self._exchange(r, self.operator)
-        for i, a in enumerate(working):
-            for b in working[i + 1:]:
-                self._exchange(a, b)
-        for r in working:
-            if self.t >= r.next_plan or not r.view.plan.waypoints:
-                self._plan(r, robot=True)
-        if self.t >= self.operator.next_plan:
-            self._plan(self.operator, robot=False)
+        self.link.step(self, working)
+        for agent in [*working, self.operator]:
+            self._plan(agent)
         before = self.operator.view.position
         for agent in [*working, *([] if self.operator_held else [self.operator])]:
             self.move(agent, dt)
@@ -295,9 +240,7 @@ class Simulation:
     def _fail(self, robot: Agent) -> None:
         """Robot ``robot`` fails now: it stops where it is and falls silent for good."""
         robot.failed_at = self.t
-        robot.view.plan = Plan((), "failed")
-        robot.modes.append((self.t, "failed"))
-        robot.next_plan = math.inf
+        robot.runtime.fail(self.t)
 
     def _stranded(self) -> bool:
         """Every robot has failed and the operator has been at rest for ``stranded_after``.
