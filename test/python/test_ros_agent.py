@@ -166,8 +166,10 @@ def _local(world: SimWorld, name: str, point: core.Point) -> core.Point:
 
 # tiny_rooms seed 7: the operator's path turns round a wall's end at a waypoint; the world once
 # took that for a bump and stopped the operator for good.
-@pytest.mark.parametrize("mission, robots, seed", [("tiny_corridor", 1, 0), ("tiny_rooms", 2, 0), ("tiny_rooms", 2, 7)])
-def test_the_graph_without_ros_escorts_the_operator_to_the_goal(mission, robots, seed):
+def _graph_run(mission: str, robots: int, seed: int):
+    """The ROS graph's loop without ROS: SimWorld, one AgentRuntime per node, the relay's links.
+
+    Returns the simulation, and the packets delivered and dropped."""
     sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=seed, robots=robots,
                            config=SimConfig(dt=0.5, time_limit=900.0))
     world = SimWorld(sim)
@@ -223,6 +225,12 @@ def test_the_graph_without_ros_escorts_the_operator_to_the_goal(mission, robots,
             world.set_operator_path([frames["operator"].apply(p) for p in operator.view.plan.waypoints])
         if operator.view is not None:
             world.set_operator_map(operator.view.knowledge.grid, frames["operator"])
+    return sim, delivered, dropped
+
+
+@pytest.mark.parametrize("mission, robots, seed", [("tiny_corridor", 1, 0), ("tiny_rooms", 2, 0), ("tiny_rooms", 2, 7)])
+def test_the_graph_without_ros_escorts_the_operator_to_the_goal(mission, robots, seed):
+    sim, delivered, dropped = _graph_run(mission, robots, seed)
     assert sim.status == "reached"
     assert sim.safety.report.violations == 0
     assert delivered > 0 and (robots == 1 or dropped > 0)
