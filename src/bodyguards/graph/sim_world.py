@@ -207,10 +207,7 @@ class SimWorld:
         np.copyto(knowledge.stamp, sim.t, where=data != knowledge.grid.data)
         np.copyto(knowledge.grid.data, data)
         knowledge.version += 1
-        if sim.find_time is None:
-            gx, gy = sim.truth.cell_of(sim.params.goal)
-            if knowledge.grid.data[gy, gx] >= 0:
-                sim.find_time = sim.t
+        sim.note_find(knowledge)
         return True
 
     def _require_tracked(self, what: str) -> None:
@@ -277,21 +274,6 @@ class SimWorld:
         near[max(0, y - 1):y + 2, max(0, x - 1):x + 2] = True
         robot.view.knowledge.observe(truth, near, self.sim.t)
 
-    def _detect(self, robot: Agent) -> None:
-        """A tracked robot's detector: the engine's rule (in sight on the truth within detection range)."""
-        view = robot.view
-        if robot.sensed_at == view.position:
-            return
-        robot.sensed_at = view.position
-        sim = self.sim
-        reach = min(sim.params.detection_range, sim.params.sensor_range)
-        cleared = core.reveal(sim.truth, view.position, reach)
-        for k, a in enumerate(sim.adversaries):
-            if k not in view.knowledge.adversaries:
-                ax, ay = sim.truth.cell_of(a.position)
-                if cleared[ay, ax]:
-                    view.knowledge.learn_adversary(k, a, sim.t)
-
     def step(self, dt: Optional[float] = None) -> List[Tuple[int, Navigation]]:
         """Advances the world by ``dt`` [s] (default the simulation's step).
 
@@ -315,9 +297,7 @@ class SimWorld:
         operator.trajectory.append((sim.t + dt, *operator.view.position))
         if self.operator_map_seen:  # until its first map, the operator has not been told anything
             sim.safety.check(operator.view.position, self.operator_map_here(), dt)
-        sim.record_history_if_due()
-        sim.t += dt
-        sim.conclude_step(before)
+        sim.end_step(dt, before)
         return ended
 
     # ---- faults ------------------------------------------------------------------------
@@ -333,7 +313,7 @@ class SimWorld:
 
     def _step_tracked(self, dt: float) -> List[Tuple[int, Navigation]]:
         for robot in self.sim.working_robots():
-            self._detect(robot)
+            self.sim.detect(robot)
         for robot in self.sim.robots:
             robot.trajectory.append((self.sim.t + dt, *robot.view.position))
         return []

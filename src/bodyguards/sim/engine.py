@@ -113,23 +113,42 @@ class Simulation:
         sensor_range, detection_range = self.faults.scan_ranges(self.params.sensor_range,
                                                                 self.params.detection_range)
         seen = core.reveal(self.truth, view.position, sensor_range)
-        # Detection: an adversary is seen iff its cell is in sight within detection range, the
-        # same sight rule that marks cells cleared, so a cleared cell never hides one.
         reach = min(detection_range, sensor_range)
         # Detection as far as the sensor (the default): the same cells, not a second scan.
         cleared = seen if reach == sensor_range else core.reveal(self.truth, view.position, reach)
         shift = cell_shift(self.faults.pose_error(view.index, travelled), self.truth.resolution)
         values, seen_on_map, cleared_on_map = registered_scan(self.truth, seen, cleared, shift)
         view.knowledge.observe(values, seen_on_map, self.t, cleared_on_map)
+        self._learn_in_sight(robot, cleared, shift)
+        self.note_find(view.knowledge)
+
+    def detect(self, robot: Agent) -> None:
+        """Only ``robot``'s detector, at its pose: for a robot whose map comes from elsewhere (a
+        SLAM platform). The same rule, ranges and range noise as :meth:`sense`."""
+        view = robot.view
+        if robot.sensed_at == view.position:
+            return
+        robot.sensed_at = view.position
+        sensor_range, detection_range = self.faults.scan_ranges(self.params.sensor_range,
+                                                                self.params.detection_range)
+        self._learn_in_sight(robot, core.reveal(self.truth, view.position, min(detection_range, sensor_range)))
+
+    def _learn_in_sight(self, robot: Agent, cleared: np.ndarray, shift: Tuple[int, int] = (0, 0)) -> None:
+        """Detection: an adversary is seen iff its cell is in sight within detection range, the
+        same sight rule that marks cells cleared, so a cleared cell never hides one."""
+        knowledge = robot.view.knowledge
         for k, a in enumerate(self.adversaries):
-            if k in view.knowledge.adversaries:
+            if k in knowledge.adversaries:
                 continue
             ax, ay = self.truth.cell_of(a.position)
             if cleared[ay, ax]:
-                view.knowledge.learn_adversary(k, self._registered(a, shift), self.t)
+                knowledge.learn_adversary(k, self._registered(a, shift), self.t)
+
+    def note_find(self, knowledge: Knowledge) -> None:
+        """The find time: the first time any robot's map holds the goal's cell."""
         if self.find_time is None:
             gx, gy = self.truth.cell_of(self.params.goal)
-            if view.knowledge.grid.data[gy, gx] >= 0:
+            if knowledge.grid.data[gy, gx] >= 0:
                 self.find_time = self.t
 
     def _registered(self, adversary: core.Adversary, shift: Tuple[int, int]) -> core.Adversary:
@@ -200,11 +219,20 @@ class Simulation:
         for agent in [*self.robots, self.operator]:
             agent.trajectory.append((self.t + dt, *agent.view.position))
         self.safety.check(self.operator.view.position, self.operator.view.knowledge.grid, dt)
-        self.record_history_if_due()
-        self.t += dt
-        self.conclude_step(before)
+        self.end_step(dt, before)
         for listener in self.listeners:
             listener(self)
+
+    def end_step(self, dt: float, operator_before: core.Point) -> None:
+        """Closes a step of ``dt`` [s]: the timeline sample if due, the clock, the mission's end.
+
+        Args:
+            dt: the step [s].
+            operator_before: where the operator stood before the step [m].
+        """
+        self.record_history_if_due()
+        self.t += dt
+        self.conclude_step(operator_before)
 
     def conclude_step(self, operator_before: core.Point) -> None:
         """After a step (``self.t`` advanced): whether the mission has ended, and how.
