@@ -18,7 +18,7 @@ import numpy as np
 import rospy
 from geometry_msgs.msg import PointStamped, PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
-from std_msgs.msg import String
+from std_msgs.msg import String, Time
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards.agent.frames import Pose2D
@@ -100,6 +100,7 @@ class OperatorNode:
         self.timing_outbox = TimingOutbox(self.runtime.timings)
         rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
+        self.pub_tick = rospy.Publisher("tick", Time, queue_size=4)  # sim_node's lockstep
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
                       *local.goal)
@@ -149,10 +150,12 @@ class OperatorNode:
 
     def tick(self, event=None) -> None:
         """One turn: plan when due, publish, send."""
+        t = rospy.get_time()
         try:
-            self._tick(rospy.get_time())
+            self._tick(t)
         except Exception:  # the operator's screen must keep running
             rospy.logerr("operator: error in the planning loop:\n%s", traceback.format_exc())
+        self.pub_tick.publish(Time(rospy.Time.from_sec(t)))  # done with this tick
 
     def _tick(self, t: float) -> None:
         with self.lock:

@@ -22,7 +22,7 @@ from actionlib import CommState
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Path
-from std_msgs.msg import String
+from std_msgs.msg import String, Time
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
@@ -126,6 +126,7 @@ class RobotNode:
         self.packet_topic = rospy.resolve_name("packets_in")
         rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, p.name, p.diagnostics_period)
+        self.pub_tick = rospy.Publisher("tick", Time, queue_size=4)  # sim_node's lockstep
         self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
         rospy.loginfo("%s: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.name, p.method, p.map_frame,
                       *local.goal)
@@ -221,10 +222,12 @@ class RobotNode:
     # ---- the loop -----------------------------------------------------------------------
     def tick(self, event=None) -> None:
         """One turn of ``alg:online``: pose, plan, drive, publish, send."""
+        t = rospy.get_time()
         try:
-            self._tick(rospy.get_time())
+            self._tick(t)
         except Exception:  # keep the robot planning: one bad turn must not stop the node
             rospy.logerr("%s: error in the planning loop:\n%s", self.p.name, traceback.format_exc())
+        self.pub_tick.publish(Time(rospy.Time.from_sec(t)))  # done with this tick
 
     def _tick(self, t: float) -> None:
         pose = params.lookup(self.buffer, self.p.map_frame, self.p.base_frame)

@@ -28,7 +28,7 @@ import math
 import threading
 import time
 from pathlib import Path
-from typing import Dict, Optional
+from typing import Dict, Optional, Tuple
 
 import rospy
 import tf2_ros
@@ -36,12 +36,13 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 from nav_msgs.msg import Path as PathMsg
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Bool, String
+from std_msgs.msg import Bool, String, Time
 
 from bodyguards import core
 from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.names import robot_index
 from bodyguards.graph import briefing
+from bodyguards.graph.lockstep import waiting_for
 from bodyguards.graph.planning_times import add_report, check_report
 from bodyguards.graph.sim_world import SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
@@ -123,6 +124,10 @@ class SimNode:
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
         rospy.Subscriber("/comm/counts", LinkCounts, self.on_counts, queue_size=4)
         rospy.Subscriber(PLANNING_TIMES_TOPIC, PlanningTimes, self.on_planning_times, queue_size=32)
+        self.ticks: Dict[str, Tuple[float, float]] = {}  # agent -> (its last finished tick [s, ROS], wall time)
+        if not self.stage:
+            for name in [*self.names, "operator"]:
+                rospy.Subscriber(f"/{name}/tick", Time, self.on_tick, callback_args=name, queue_size=4)
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
@@ -210,6 +215,23 @@ class SimNode:
             return
         with self.lock:
             add_report(self.world.sim.timings, msg.kinds, msg.ms)
+
+    def on_tick(self, msg: Time, name: str) -> None:
+        """An agent node finished its tick at ``msg.data`` (sim_node's lockstep)."""
+        stamp = msg.data.to_sec()
+        with self.lock:
+            previous = self.ticks.get(name, (-math.inf, 0.0))[0]
+            self.ticks[name] = (max(previous, stamp), time.monotonic())
+
+    def _wait_for_agents(self) -> None:
+        """Holds the clock while an agent that is still reporting lags more than ``~lockstep_lead``."""
+        config = self.p.lockstep
+        while not rospy.is_shutdown():
+            with self.lock:
+                behind = waiting_for(self.ticks, self.ros_t, time.monotonic(), config)
+            if not behind:
+                return
+            time.sleep(0.001)
 
     # ---- the loop -----------------------------------------------------------------------
     def step(self, dt: Optional[float] = None) -> None:
@@ -306,6 +328,7 @@ class SimNode:
         next_wall = time.monotonic()
         period = self.p.dt / self.p.rate
         while status is None and not rospy.is_shutdown():
+            self._wait_for_agents()
             self.step()
             status = self.world.sim.status
             next_wall += period

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from bodyguards.graph.lockstep import LockstepConfig
 from bodyguards.ros import params
 from bodyguards.strategy.registry import METHODS
 from bodyguards.world.faults import FaultSpec, parse_failures, with_overrides
@@ -34,6 +35,7 @@ class SimNodeParams:
     fail: str
     pose_noise: float
     range_noise: float
+    lockstep: LockstepConfig
 
     def faults(self, mission_faults: FaultSpec) -> FaultSpec:
         """The mission's faults with the parameters given in their place."""
@@ -69,4 +71,5 @@ def read_params() -> SimNodeParams:
         fail=params.get("fail", "", str),
         pose_noise=params.get("pose_noise", -1.0, float),
         range_noise=params.get("range_noise", -1.0, float),
+        lockstep=params.read_config(LockstepConfig, ("lockstep", "lockstep_lead", "lockstep_wait")),
     )

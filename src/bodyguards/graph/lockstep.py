@@ -1,0 +1,50 @@
+"""The simulated clock in step with the agents: sim_node advances time only as fast as they keep up.
+
+At ``rate:=10`` one second of planning is ten seconds of mission time; on a loaded machine the
+agent nodes fall behind the clock, plan on stale poses and answer late, and the same mission
+takes hundreds of seconds longer than the embedded simulator says (and differs from run to
+run). So each agent node reports every tick it has finished (``/<agent>/tick``, the ROS time
+of that tick), and sim_node steps from ``t`` only while every agent that is still reporting has
+finished a tick at ``t - lead`` or later. An agent silent for ``wait`` wall seconds (a node that
+died, or one not started yet) is not waited for, so the clock never stops for good.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Dict, List, Tuple
+
+
+@dataclass(frozen=True)
+class LockstepConfig:
+    """sim_node's lockstep (docs/ros.md: sim_node).
+
+    Attributes:
+        lockstep: step in lockstep with the agents (kinematic platform; stage_sim owns its clock).
+        lockstep_lead: [s] of mission time the clock may run ahead of an agent's last finished tick.
+        lockstep_wait: [s] of wall time an agent may stay silent before the clock goes on without it.
+    """
+
+    lockstep: bool = True
+    lockstep_lead: float = 1.0
+    lockstep_wait: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name in ("lockstep_lead", "lockstep_wait"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}: must be > 0 [s], got {getattr(self, name)}")
+
+
+def waiting_for(ticks: Dict[str, Tuple[float, float]], now: float, wall: float, config: LockstepConfig) -> List[str]:
+    """The agents the clock must wait for before it steps on from ``now``.
+
+    Args:
+        ticks: per agent, (ROS time of its last finished tick [s], wall time it arrived [s]).
+        now: the clock's ROS time [s].
+        wall: the wall time now [s] (``time.monotonic()``).
+        config: the lead and wait.
+    """
+    if not config.lockstep:
+        return []
+    return sorted(name for name, (stamp, heard) in ticks.items()
+                  if stamp < now - config.lockstep_lead and wall - heard < config.lockstep_wait)

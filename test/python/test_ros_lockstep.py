@@ -1,0 +1,31 @@
+"""sim_node's lockstep (bodyguards.graph.lockstep): the clock waits for agents that lag, not for silent ones."""
+
+import pytest
+
+from bodyguards.graph.lockstep import LockstepConfig, waiting_for
+
+CONFIG = LockstepConfig(lockstep_lead=1.0, lockstep_wait=2.0)
+
+
+def test_an_agent_more_than_the_lead_behind_holds_the_clock():
+    ticks = {"operator": (10.0, 100.0), "robot_0": (8.5, 100.0), "robot_1": (9.0, 100.0)}
+    assert waiting_for(ticks, 10.0, 100.5, CONFIG) == ["robot_0"]  # 1.5 s behind; robot_1 exactly at the lead
+    assert waiting_for(ticks, 10.5, 100.5, CONFIG) == ["robot_0", "robot_1"]
+
+
+def test_an_agent_silent_for_the_wait_is_not_waited_for():
+    ticks = {"robot_0": (3.0, 100.0)}
+    assert waiting_for(ticks, 10.0, 101.9, CONFIG) == ["robot_0"]
+    assert waiting_for(ticks, 10.0, 102.0, CONFIG) == []  # a node that died, or hangs, does not stop the clock
+
+
+def test_agents_never_heard_are_not_waited_for_and_lockstep_can_be_off():
+    assert waiting_for({}, 10.0, 0.0, CONFIG) == []
+    assert waiting_for({"robot_0": (0.0, 0.0)}, 10.0, 0.0, LockstepConfig(lockstep=False)) == []
+
+
+def test_the_lead_and_wait_must_be_positive():
+    with pytest.raises(ValueError, match="lockstep_lead"):
+        LockstepConfig(lockstep_lead=0.0)
+    with pytest.raises(ValueError, match="lockstep_wait"):
+        LockstepConfig(lockstep_wait=-1.0)
