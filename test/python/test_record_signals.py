@@ -116,7 +116,7 @@ def test_cli_closes_the_bag_and_writes_the_summary_on_sigterm_and_ctrl_c(tmp_pat
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_a_stop_signal_is_noted_even_where_an_exception_would_be_lost(signum):
-    from bodyguards.mission_cli import StopOnSignal
+    from bodyguards.signals import StopOnSignal
 
     before = signal.getsignal(signum)
 

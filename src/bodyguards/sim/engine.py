@@ -75,7 +75,7 @@ class Simulation:
         self.operator = Agent(self._runtime(OPERATOR, start), params.operator_speed)
         self.robots = [Agent(self._runtime(robot_name(i), p), params.robot_speed, turn_rate=params.turn_rate)
                        for i, p in enumerate(robot_starts)]
-        self.link = make_link(self)
+        self.link = make_link(self.config)
         self.listeners: List[Callable[[Simulation], None]] = []
         # (t, explored area by robots [m2], area known to the operator [m2])
         self.history: List[Tuple[float, float, float]] = []

@@ -19,16 +19,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import TYPE_CHECKING, Dict, List, Tuple
+from typing import Dict, List, Protocol, Tuple, Union
 
+from bodyguards import core
 from bodyguards.agent import comm
 from bodyguards.agent.contacts import ContactClock, event_kind
 from bodyguards.agent.packets import Packet
-from bodyguards.agent.strategy_api import OperatorNews, PeerNews
-from bodyguards.sim.config import Agent, Event
+from bodyguards.agent.strategy_api import MissionParams, OperatorNews, PeerNews
+from bodyguards.sim.config import Agent, Event, SimConfig
+from bodyguards.sim.faults import FaultModel
 
-if TYPE_CHECKING:
-    from bodyguards.sim.engine import Simulation
+
+class Simulation(Protocol):
+    """What a link model sees of the world (``sim/engine.py``'s ``Simulation``)."""
+
+    t: float
+    truth: core.GridMap
+    params: MissionParams
+    faults: FaultModel
+    operator: Agent
+    robots: List[Agent]
+    events: List[Event]
 
 
 def _record_event(sim: Simulation, a: Agent, b: Agent) -> None:
@@ -158,9 +169,8 @@ class PacketLink:
         return comm.in_contact(sim.truth, a.view.position, b.view.position, sim.params.comm_range)
 
 
-def make_link(sim: Simulation):
-    """The link model ``sim.config.link`` names."""
-    config = sim.config
+def make_link(config: SimConfig) -> Union[IdealLink, PacketLink]:
+    """The link model ``config.link`` names."""
     if config.link == "packets":
         return PacketLink(config.event_gap, config.latency)
     return IdealLink(config.event_gap, config.exchange_period)

@@ -216,7 +216,7 @@ def main(args) -> int:
     import sys
     import time
 
-    from bodyguards.mission_cli import StopOnSignal
+    from bodyguards.signals import StopOnSignal
     from bodyguards.tablet.access import KEY_ENV
 
     try:
