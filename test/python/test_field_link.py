@@ -1,0 +1,130 @@
+"""The field link's endpoints over real ZeroMQ sockets on this machine (bodyguards.field.link)."""
+
+from __future__ import annotations
+
+import socket
+import time
+
+import numpy as np
+import pytest
+
+from bodyguards.field.link import FieldLink, LinkConfig
+from bodyguards.field.quality import QualityConfig
+from bodyguards.field.wire import Frame, seal
+
+KEY = b"mission-key-0123456789"
+CONFIG = LinkConfig(quality=QualityConfig(heartbeat_period=0.1, window=1.0), ack_timeout=0.3, retries=2)
+
+
+def _port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def pair():
+    a_at, b_at = f"tcp://127.0.0.1:{_port()}", f"tcp://127.0.0.1:{_port()}"
+    links = {"a": FieldLink("robot_0", a_at, {"operator": b_at}, KEY, CONFIG),
+             "b": FieldLink("operator", b_at, {"robot_0": a_at}, KEY, CONFIG)}
+    yield links, a_at, b_at
+    for link in links.values():
+        link.close()
+
+
+def _run(links, seconds: float, until=None):
+    """Ticks and polls both ends; returns what each received."""
+    got = {name: [] for name in links}
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        for name, link in links.items():
+            link.tick()
+            got[name] += link.poll(0.005)
+        if until is not None and until(got):
+            break
+    return got
+
+
+def test_heartbeats_give_both_ends_a_full_quality_and_a_round_trip(pair):
+    links, _, _ = pair
+    _run(links, 2.0)
+    assert links["a"].link_quality("operator") >= 0.8
+    assert links["b"].link_quality("robot_0") >= 0.8
+    assert 0.0 <= links["a"].quality["operator"].rtt < 0.2
+
+
+def test_a_map_goes_whole_then_as_a_delta_and_is_acked(pair):
+    links, _, _ = pair
+    _run(links, 0.5)
+    grid = np.full((200, 200), -1, np.int8)
+    grid[:80] = np.random.default_rng(0).choice(np.array([0, 100], np.int8), (80, 200), p=[0.9, 0.1])
+    links["a"].send_map("operator", grid, 1)
+    got = _run(links, 2.0, until=lambda g: any(r.kind == "map" for r in g["b"]))
+    np.testing.assert_array_equal(next(r.map for r in got["b"] if r.kind == "map"), grid)
+    _run(links, 0.3)  # the ack
+    grid2 = grid.copy()
+    grid2[80:82, :30] = 100
+    sent = links["a"].send_map("operator", grid2, 2)
+    assert not sent.full and len(sent.body) < 200
+    got = _run(links, 2.0, until=lambda g: any(r.kind == "map" for r in g["b"]))
+    np.testing.assert_array_equal(next(r.map for r in got["b"] if r.kind == "map"), grid2)
+    counts = links["a"].counts
+    assert counts.bytes_sent["map"] < grid.size  # whole map compressed, then a delta: less than the raw cells
+
+
+def test_latest_only_keeps_the_newest_and_nothing_queues_towards_a_peer_that_is_down():
+    here = f"tcp://127.0.0.1:{_port()}"
+    nobody = f"tcp://127.0.0.1:{_port()}"
+    link = FieldLink("robot_0", here, {"operator": nobody}, KEY, CONFIG)
+    try:
+        for k in range(100):
+            link.send_latest("operator", "pose", str(k).encode())
+            link.tick()
+        assert list(link._latest.values()) == [({"topic": "pose"}, b"99")]
+        assert link.counts.frames_sent["latest"] == 0 and link.counts.not_sent["latest"] >= 100
+    finally:
+        link.close()
+
+
+def test_a_peer_that_restarts_is_heard_again_without_a_restart_here_and_gets_a_whole_map(pair):
+    links, _, b_at = pair
+    _run(links, 0.5)
+    grid = np.zeros((100, 100), np.int8)
+    links["a"].send_map("operator", grid, 1)
+    _run(links, 1.0, until=lambda g: any(r.kind == "map" for r in g["b"]))
+    _run(links, 0.3)
+    links["b"].close()  # the operator's link node dies
+    del links["b"]
+    _run(links, 1.5)
+    assert links["a"].link_quality("operator") < 0.2
+    links["b"] = FieldLink("operator", b_at, {"robot_0": links["a"].address}, KEY, CONFIG)
+    _run(links, 2.0)
+    assert links["a"].link_quality("operator") > 0.6  # ZeroMQ connected again by itself
+    grid[0, 0] = 100
+    sent = links["a"].send_map("operator", grid, 2)
+    assert sent.full  # the restarted side holds nothing: a whole map, not a delta on one it lost
+    got = _run(links, 2.0, until=lambda g: any(r.kind == "map" for r in g["b"]))
+    np.testing.assert_array_equal(next(r.map for r in got["b"] if r.kind == "map"), grid)
+
+
+def test_frames_with_another_key_from_outside_the_mission_or_too_large_are_counted_and_dropped(pair):
+    import zmq
+
+    links, _, b_at = pair
+    context = zmq.Context.instance()
+    intruder = context.socket(zmq.DEALER)
+    intruder.setsockopt(zmq.LINGER, 0)
+    intruder.setsockopt(zmq.IDENTITY, b"intruder")
+    intruder.connect(b_at)
+    try:
+        time.sleep(0.2)
+        intruder.send_multipart(seal(Frame("latest", "robot_0", "operator", 99, 0.0, {"topic": "x"}), b"w" * 32))
+        intruder.send_multipart(seal(Frame("latest", "robot_9", "operator", 99, 0.0, {"topic": "x"}), KEY))
+        intruder.send_multipart([b"BGF1", b"{", b"", b"short"])
+        intruder.send_multipart([b"\x00" * (10 * CONFIG.max_frame_bytes)])  # ZeroMQ drops it (MAXMSGSIZE)
+        got = _run({"b": links["b"]}, 1.0)
+        assert got["b"] == []
+        rejected = links["b"].counts.rejected
+        assert rejected["auth"] >= 2 and rejected["sender"] >= 1
+    finally:
+        intruder.close(0)
