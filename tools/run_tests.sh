@@ -57,7 +57,7 @@ for t in "$DEVEL"/lib/bodyguards/*_test; do
   if [[ -f $RESULTS/gtest_$name.xml ]]; then count_junit "$RESULTS/gtest_$name.xml"; else failed=$((failed + 1)); fi
 done
 
-run_suite pytest "$VENV/bin/python" -m pytest -q -p no:cacheprovider "$ROOT/test/python" \
+run_suite pytest "$VENV/bin/python" -m pytest -q -rs -p no:cacheprovider "$ROOT/test/python" \
   --junitxml="$RESULTS/pytest.xml"
 [[ -f $RESULTS/pytest.xml ]] && count_junit "$RESULTS/pytest.xml"
 

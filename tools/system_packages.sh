@@ -6,10 +6,12 @@
 # (test/rostest/rviz_check.test: rviz under a virtual X server, a screenshot with `import`).
 # Debian 12: chromium and chromium-driver for the tablet page's real-browser test
 # (test/python/test_tablet_browser.py drives /usr/bin/chromium through /usr/bin/chromedriver).
+# Both: iproute2 and nftables for the field link's test hosts (network namespaces, veth, tc; nftables
+# drops packets at random where the kernel has no netem: test/python/test_field_netns.py).
 set -euo pipefail
 
 COMMON=(cmake make g++ pkg-config python3-dev python3-venv libopencv-dev libeigen3-dev
-        pybind11-dev libgtest-dev xvfb imagemagick)
+        pybind11-dev libgtest-dev xvfb imagemagick iproute2 nftables)
 
 if [[ -d /opt/ros/noetic ]]; then
   PACKAGES=("${COMMON[@]}" ros-noetic-ros-base ros-noetic-nav-msgs ros-noetic-geometry-msgs

@@ -44,6 +44,9 @@ class LinkConfig:
         retries: times a map exchange is sent again before it is given up.
         send_hwm: frames ZeroMQ may hold towards one peer.
         max_frame_bytes: the size bound of a frame, both ways.
+        dead_after: [s] without any traffic before ZeroMQ drops a connection and makes a new one
+            (its own heartbeats, every third of this): after an outage TCP's retransmissions back
+            off for tens of seconds, a new connection does not wait for them.
     """
 
     quality: QualityConfig = field(default_factory=QualityConfig)
@@ -51,8 +54,11 @@ class LinkConfig:
     retries: int = 3
     send_hwm: int = 16
     max_frame_bytes: int = MAX_FRAME_BYTES
+    dead_after: float = 1.5
 
     def __post_init__(self) -> None:
+        if not self.dead_after >= 0.03:
+            raise ValueError(f"dead_after: must be >= 0.03 [s], got {self.dead_after}")
         if not self.ack_timeout > 0:
             raise ValueError(f"ack_timeout: must be > 0 [s], got {self.ack_timeout}")
         if self.retries < 0 or self.send_hwm < 1 or self.max_frame_bytes < 1024:
@@ -126,8 +132,11 @@ class FieldLink:
         self._dealers: Dict[str, zmq.Socket] = {}
         for name, peer_address in peers.items():
             dealer = self._context.socket(zmq.DEALER)
+            dead_ms = int(config.dead_after * 1000)
             for option, value in ((zmq.LINGER, 0), (zmq.IMMEDIATE, 1), (zmq.SNDHWM, config.send_hwm),
-                                  (zmq.RECONNECT_IVL, 100), (zmq.RECONNECT_IVL_MAX, 2000)):
+                                  (zmq.RECONNECT_IVL, 100), (zmq.RECONNECT_IVL_MAX, 1000),
+                                  (zmq.HEARTBEAT_IVL, dead_ms // 3), (zmq.HEARTBEAT_TIMEOUT, dead_ms),
+                                  (zmq.HEARTBEAT_TTL, dead_ms)):
                 dealer.setsockopt(option, value)
             dealer.setsockopt(zmq.IDENTITY, me.encode())
             dealer.connect(peer_address)

@@ -1,0 +1,124 @@
+"""The field link between two hosts: two network namespaces joined by a veth pair that loses
+packets, is cut, and comes back. Each end measures its link and gets it back by itself.
+
+The loss comes from ``tc netem`` where the kernel has it, else from nftables (``numgen
+random``): this machine's kernel has no netem ("Specified qdisc kind is unknown"). ZeroMQ runs
+over TCP, which resends what is lost: 30 % random loss delays heartbeats but does not lose them,
+so the quality stays high while the round trip grows; a cut link loses everything, and the
+quality falls to 0 within a window. Needs root, ``ip``, ``tc`` and ``nft`` (CI has them:
+tools/system_packages.sh); elsewhere the test is skipped with its reason printed (``pytest -rs``).
+Every namespace and link it made is removed, also on failure.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import pytest
+
+LOSS = 0.3
+WINDOW_S = 1.0
+# [s] a clean start (both ends start up and connect), then loss, a cut, the link back.
+CLEAN_S, LOSSY_S, CUT_S, RESTORED_S = 4.0, 5.0, 4.0, 6.0
+# After the link is back: TCP's next try at the connection ZeroMQ keeps making (at most a second
+# apart), then a window to fill with heartbeats again.
+RECOVERY_S = 2 * WINDOW_S + 1.0
+
+
+def _ip(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    return subprocess.run(["ip", *args], capture_output=True, text=True, check=check)
+
+
+def _nft(ns: str, rules: str) -> None:
+    subprocess.run(["ip", "netns", "exec", ns, "nft", rules], check=True, capture_output=True, text=True)
+
+
+def _drop(ns: str, dev: str, percent: int) -> None:
+    """``dev`` in ``ns`` loses ``percent`` % of what it sends from now on (nftables)."""
+    _nft(ns, "flush chain inet bg out")
+    if percent >= 100:
+        _nft(ns, f"add rule inet bg out oifname {dev} drop")
+    elif percent > 0:
+        _nft(ns, f"add rule inet bg out oifname {dev} numgen random mod 100 < {percent} drop")
+
+
+def _netns_or_reason() -> str:
+    if os.geteuid() != 0:
+        return "needs root to make network namespaces"
+    if not (shutil.which("ip") and shutil.which("tc") and shutil.which("nft")):
+        return "needs ip and tc (iproute2) and nft (nftables)"
+    probe = f"bgprobe{os.getpid()}"
+    made = _ip("netns", "add", probe, check=False)
+    if made.returncode != 0:
+        return f"cannot make a network namespace here: {made.stderr.strip()}"
+    _ip("netns", "del", probe, check=False)
+    return ""
+
+
+@pytest.fixture
+def two_hosts():
+    reason = _netns_or_reason()
+    if reason:
+        pytest.skip(reason)
+    tag = str(os.getpid())
+    hosts = [(f"bga{tag}", f"bgva{tag}"[:15], "10.231.7.1"), (f"bgb{tag}", f"bgvb{tag}"[:15], "10.231.7.2")]
+    try:
+        for ns, _, _ in hosts:
+            _ip("netns", "add", ns)
+            _ip("-n", ns, "link", "set", "lo", "up")
+        _ip("link", "add", hosts[0][1], "type", "veth", "peer", "name", hosts[1][1])
+        for ns, dev, addr in hosts:
+            _ip("link", "set", dev, "netns", ns)
+            _ip("-n", ns, "addr", "add", f"{addr}/24", "dev", dev)
+            _ip("-n", ns, "link", "set", dev, "up")
+            _nft(ns, "add table inet bg; add chain inet bg out { type filter hook output priority 0; }")
+        yield hosts
+    finally:
+        for ns, _, _ in hosts:
+            _ip("netns", "del", ns, check=False)  # takes its end of the veth pair and its rules with it
+        assert not [ns for ns in _ip("netns", "list").stdout.split() if ns in {h[0] for h in hosts}]
+
+
+def test_each_end_measures_its_link_through_loss_and_a_cut_and_gets_it_back(two_hosts):
+    (a, va, a_ip), (b, vb, b_ip) = two_hosts
+    env = {**os.environ, "BODYGUARDS_LINK_KEY": "test-mission-key-0123"}
+    seconds = CLEAN_S + LOSSY_S + CUT_S + RESTORED_S
+    common = ["--seconds", f"{seconds - 1:g}", "--heartbeat", "0.05", "--window", f"{WINDOW_S:g}", "--report", "0.25"]
+    t0 = time.monotonic()
+    ends = [subprocess.Popen(["ip", "netns", "exec", ns, sys.executable, "-m", "bodyguards.field.probe", "--me", me,
+                              "--bind", f"tcp://{here}:7400", "--peer", f"{peer}=tcp://{there}:7400", *common],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+            for ns, me, here, peer, there in ((a, "robot_0", a_ip, "operator", b_ip),
+                                              (b, "operator", b_ip, "robot_0", a_ip))]
+    try:
+        for percent, lasting in ((round(LOSS * 100), CLEAN_S), (100, LOSSY_S), (0, CUT_S)):
+            time.sleep(lasting)
+            for ns, dev in ((a, va), (b, vb)):
+                _drop(ns, dev, percent)  # 100: out of range, nothing gets through
+        outputs = [end.communicate(timeout=60) for end in ends]
+    finally:
+        for end in ends:
+            end.kill()
+    for end, (out, err) in zip(ends, outputs):
+        assert end.returncode == 0, err
+        lines = [json.loads(line) for line in out.splitlines()]
+        at = [(r["t"] - t0, r) for r in lines]
+
+        def during(lo, hi, at=at):
+            return [r["quality"] for t, r in at if lo <= t <= hi]
+
+        clean = during(CLEAN_S - 0.8, CLEAN_S)
+        assert clean and min(clean) >= 0.8, clean
+        lossy = during(CLEAN_S + 0.5, CLEAN_S + LOSSY_S - 0.1)
+        assert lossy and sum(lossy) / len(lossy) >= 0.7, lossy  # TCP resends what is lost: late, not gone
+        cut_at = CLEAN_S + LOSSY_S
+        cut = during(cut_at + WINDOW_S + 0.3, cut_at + CUT_S)
+        assert cut and max(cut) < 0.1, cut
+        back = during(cut_at + CUT_S + RECOVERY_S, seconds)
+        assert back and min(back) >= 0.8, back  # connected again by itself, no restart
+        assert lines[-1]["final"] and lines[-1]["rejected"] == {} and lines[-1]["rtt_s"] < 0.2
