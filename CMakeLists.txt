@@ -89,7 +89,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # rospy nodes: entry points that re-execute in the project's venv (bodyguards.ros.entry).
 catkin_install_python(PROGRAMS scripts/robot_node scripts/operator_node scripts/comm_relay scripts/sim_node
-  scripts/stage_sim scripts/mapper_node scripts/navigator_node scripts/rviz_launcher
+  scripts/stage_sim scripts/mapper_node scripts/navigator_node scripts/rviz_launcher scripts/field_link
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -------------------------------------------------------------------
