@@ -56,3 +56,18 @@ def test_a_body_that_unpacks_beyond_its_shape_or_outside_the_map_is_refused():
     with pytest.raises(ValueError, match="shape"):
         receiver.apply(Encoded(3, None, (0, 10), b""))
     assert receiver.version == 1  # nothing changed by what was refused
+
+
+def test_a_missions_maps_take_far_fewer_bytes_as_deltas():
+    from pathlib import Path
+
+    from bodyguards.bench.link_bytes import measure
+    from bodyguards.sim.runner import build_simulation
+    from bodyguards.strategy.bodyguards import BodyGuardsStrategy
+    from bodyguards.world.mission import load_mission
+
+    mission = load_mission(Path(__file__).resolve().parents[2] / "worlds" / "tiny_rooms.yaml")
+    totals = measure(build_simulation(mission, BodyGuardsStrategy(), seed=0, robots=2))
+    assert totals["exchanges"] > 10
+    assert totals["delta"] < totals["whole"] < totals["raw"]
+    assert totals["delta"] < 0.75 * totals["whole"]  # office, 3 robots: 0.65 MB against 2.84 MB

@@ -44,7 +44,8 @@ class Encoded:
         return self.base is None
 
 
-def _whole(data: np.ndarray) -> bytes:
+def whole_bytes(data: np.ndarray) -> bytes:
+    """``data`` whole, compressed."""
     return zlib.compress(np.ascontiguousarray(data, dtype=np.int8).tobytes(), 6)
 
 
@@ -61,7 +62,7 @@ class DeltaSender:
         self._sent[version] = data.copy()
         while len(self._sent) > KEEP_UNACKED:
             del self._sent[min(self._sent)]
-        whole = Encoded(version, None, data.shape, _whole(data))
+        whole = Encoded(version, None, data.shape, whole_bytes(data))
         if self._acked is None or self._acked[1].shape != data.shape:
             return whole
         base_version, base = self._acked
