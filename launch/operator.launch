@@ -1,8 +1,9 @@
 <?xml version="1.0"?>
 <!-- The operator's tablet on hardware: operator_node (its map only from delivered packets,
-     the safe path for the human to follow), its place in the world frame, its own comm relay
-     in hardware mode, and optionally RViz as the operator's screen. The tablet's
-     localisation publishes operator/pose (geometry_msgs/PoseStamped).
+     the safe path for the human to follow), its place in the world frame, its link to the
+     robots (link:=field, the default: its field_link on the tablet's own master; link:=relay:
+     its comm relay in hardware mode on a shared master), and optionally RViz as the operator's
+     screen. The tablet's localisation publishes operator/pose (geometry_msgs/PoseStamped).
        roslaunch bodyguards operator.launch x:=0 y:=0 rviz:=true -->
 <launch>
   <arg name="x" default="0.0" doc="initial pose in the world frame [m]"/>
@@ -11,7 +12,10 @@
   <arg name="agents" default="[operator, robot_0, robot_1]" doc="the whole team"/>
   <arg name="mission" default="$(find bodyguards)/config/mission.yaml" doc="the mission briefing (goal, speeds, ranges)"/>
   <arg name="method" default="bodyguards"/>
-  <arg name="relay" default="true" doc="run the operator's comm relay (hardware mode)"/>
+  <arg name="link" default="field" doc="field: this agent on its own ROS master, its field_link to the others
+       (docs/field_link.md); relay: every agent on one master, this agent's comm relay in hardware mode"/>
+  <arg name="peers" default="$(find bodyguards)/config/field_peers.yaml" doc="link:=field: every agent's address"/>
+  <arg name="relay" default="$(eval link == 'relay')" doc="run the operator's comm relay (hardware mode)"/>
   <arg name="quality_threshold" default="-75.0" doc="eq:com's c, in the radio's units (e.g. dBm)"/>
   <arg name="rviz" default="false" doc="show RViz, the view fitted to the start and the briefing's goal (rviz_launcher; needs rviz installed)"/>
 
@@ -28,6 +32,11 @@
       <param name="quality_threshold" value="$(arg quality_threshold)"/>
       <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
       <rosparam param="receivers">[operator]</rosparam>
+    </node>
+    <node if="$(eval link == 'field')" pkg="bodyguards" type="field_link" name="field_link" output="log">
+      <param name="name" value="operator"/>
+      <rosparam command="load" file="$(arg peers)" param="peers"/>
+      <rosparam param="world_pose" subst_value="true">[$(arg x), $(arg y), $(arg yaw)]</rosparam>
     </node>
   </group>
   <node if="$(arg rviz)" pkg="bodyguards" type="rviz_launcher" name="rviz"

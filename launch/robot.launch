@@ -1,8 +1,10 @@
 <?xml version="1.0"?>
 <!-- One real robot (e.g. a Scout-mini running SLAM and move_base): its robot_node in its
-     namespace, its place in the world frame (known initial pose), and, by default, its own
-     comm relay in hardware mode, which delivers to this robot the packets of the agents whose
-     link quality (from the radio driver on ROBOT/link_quality) is above the threshold.
+     namespace, its place in the world frame (known initial pose), and its link to the others:
+     by default its field_link (link:=field: run on the robot's own computer, on its own master,
+     with the team's addresses in peers:=, docs/field_link.md), or its comm relay in hardware
+     mode on one shared master (link:=relay: packets of the agents whose link quality, from the
+     radio driver on ROBOT/link_quality, is above the threshold).
        roslaunch bodyguards robot.launch name:=robot_0 x:=0 y:=0 yaw:=0 map_topic:=/robot_0/map -->
 <launch>
   <arg name="name" default="robot_0" doc="the robot's name and namespace: robot_INDEX"/>
@@ -17,7 +19,10 @@
   <arg name="agents" default="[operator, robot_0, robot_1]" doc="the whole team"/>
   <arg name="mission" default="$(find bodyguards)/config/mission.yaml" doc="the mission briefing (goal, speeds, ranges)"/>
   <arg name="method" default="bodyguards"/>
-  <arg name="relay" default="true" doc="run this robot's comm relay (hardware mode)"/>
+  <arg name="link" default="field" doc="field: this agent on its own ROS master, its field_link to the others
+       (docs/field_link.md); relay: every agent on one master, this agent's comm relay in hardware mode"/>
+  <arg name="peers" default="$(find bodyguards)/config/field_peers.yaml" doc="link:=field: every agent's address"/>
+  <arg name="relay" default="$(eval link == 'relay')" doc="run this robot's comm relay (hardware mode)"/>
   <arg name="quality_threshold" default="-75.0" doc="eq:com's c, in the radio's units (e.g. dBm)"/>
 
   <rosparam command="load" file="$(arg mission)" ns="/mission"/>
@@ -39,6 +44,11 @@
       <param name="quality_threshold" value="$(arg quality_threshold)"/>
       <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
       <rosparam param="receivers" subst_value="true">[$(arg name)]</rosparam>
+    </node>
+    <node if="$(eval link == 'field')" pkg="bodyguards" type="field_link" name="field_link" output="log">
+      <param name="name" value="$(arg name)"/>
+      <rosparam command="load" file="$(arg peers)" param="peers"/>
+      <rosparam param="world_pose" subst_value="true">[$(arg x), $(arg y), $(arg yaw)]</rosparam>
     </node>
   </group>
 </launch>

@@ -59,6 +59,16 @@ def _peers(value) -> Dict[str, str]:
     return dict(value)
 
 
+def _bind(given: str, name: str, addresses: Dict[str, str]) -> str:
+    """``~bind``, or every interface at the port of this agent's own entry in ``~peers``."""
+    if given:
+        return given
+    own = addresses.get(name)
+    if own is None:
+        raise params.ParamError(f"~bind: not set, and ~peers has no entry for {name!r} to take the port from")
+    return f"tcp://0.0.0.0:{own.rsplit(':', 1)[-1]}"
+
+
 def read_params() -> FieldLinkParams:
     """All of the node's parameters, checked."""
     name = params.get("name", rospy.get_namespace().strip("/"), str)
@@ -67,8 +77,10 @@ def read_params() -> FieldLinkParams:
     pose = params.initial_pose(rospy.get_param("~world_pose", []))
     quality = params.read_config(QualityConfig, ("heartbeat_period", "window"))
     link = params.read_config(LinkConfig, ("ack_timeout", "retries", "dead_after"), quality=quality)
+    addresses = _peers(rospy.get_param("~peers", {}))
     return FieldLinkParams(
-        name=name, bind=params.get("bind", "tcp://0.0.0.0:7400", str), peers=_peers(rospy.get_param("~peers", {})),
+        name=name, bind=_bind(params.get("bind", "", str), name, addresses),
+        peers={k: v for k, v in addresses.items() if k != name},  # one file for the whole team
         world_pose=Pose2D(*pose) if pose else Pose2D(), map_frame=params.get("map_frame", f"{name}/map", str),
         quality_threshold=params.get("quality_threshold", 0.5, float, minimum=0.0), tick=params.get("tick", 0.05,
                                                                                                        float,
