@@ -2,7 +2,7 @@
 
 import pytest
 
-from bodyguards.graph.lockstep import LockstepConfig, waiting_for
+from bodyguards.graph.lockstep import AgentTicks, LockstepConfig, waiting_for
 
 CONFIG = LockstepConfig(lockstep_lead=1.0, lockstep_wait=2.0)
 
@@ -29,3 +29,12 @@ def test_the_lead_and_wait_must_be_positive():
         LockstepConfig(lockstep_lead=0.0)
     with pytest.raises(ValueError, match="lockstep_wait"):
         LockstepConfig(lockstep_wait=-1.0)
+
+
+def test_agent_ticks_keep_each_agents_latest_tick():
+    ticks = AgentTicks(CONFIG)
+    ticks.heard("robot_0", 5.0, 100.0)
+    ticks.heard("robot_0", 4.5, 100.1)  # a late message never moves an agent back
+    ticks.heard("operator", 6.0, 100.1)
+    assert ticks.waiting(6.5, 100.2) == ["robot_0"]
+    assert ticks.waiting(6.0, 100.2) == []

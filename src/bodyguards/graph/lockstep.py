@@ -11,6 +11,8 @@ died, or one not started yet) is not waited for, so the clock never stops for go
 
 from __future__ import annotations
 
+import math
+import threading
 from dataclasses import dataclass
 from typing import Dict, List, Tuple
 
@@ -48,3 +50,23 @@ def waiting_for(ticks: Dict[str, Tuple[float, float]], now: float, wall: float, 
         return []
     return sorted(name for name, (stamp, heard) in ticks.items()
                   if stamp < now - config.lockstep_lead and wall - heard < config.lockstep_wait)
+
+
+class AgentTicks:
+    """The agents' finished ticks as sim_node hears them (thread-safe)."""
+
+    def __init__(self, config: LockstepConfig):
+        self.config = config
+        self._ticks: Dict[str, Tuple[float, float]] = {}
+        self._lock = threading.Lock()
+
+    def heard(self, name: str, stamp: float, wall: float) -> None:
+        """Agent ``name`` finished its tick of ROS time ``stamp`` [s]; heard at wall time ``wall`` [s]."""
+        with self._lock:
+            previous = self._ticks.get(name, (-math.inf, 0.0))[0]
+            self._ticks[name] = (max(previous, stamp), wall)
+
+    def waiting(self, now: float, wall: float) -> List[str]:
+        """The agents the clock must wait for at ROS time ``now`` (:func:`waiting_for`)."""
+        with self._lock:
+            return waiting_for(self._ticks, now, wall, self.config)

@@ -28,7 +28,7 @@ import math
 import threading
 import time
 from pathlib import Path
-from typing import Dict, Optional, Tuple
+from typing import Dict, Optional
 
 import rospy
 import tf2_ros
@@ -42,7 +42,7 @@ from bodyguards import core
 from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.names import robot_index
 from bodyguards.graph import briefing
-from bodyguards.graph.lockstep import waiting_for
+from bodyguards.graph.lockstep import AgentTicks
 from bodyguards.graph.planning_times import add_report, check_report
 from bodyguards.graph.sim_world import SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
@@ -124,7 +124,7 @@ class SimNode:
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
         rospy.Subscriber("/comm/counts", LinkCounts, self.on_counts, queue_size=4)
         rospy.Subscriber(PLANNING_TIMES_TOPIC, PlanningTimes, self.on_planning_times, queue_size=32)
-        self.ticks: Dict[str, Tuple[float, float]] = {}  # agent -> (its last finished tick [s, ROS], wall time)
+        self.ticks = AgentTicks(p.lockstep)
         if not self.stage:
             for name in [*self.names, "operator"]:
                 rospy.Subscriber(f"/{name}/tick", Time, self.on_tick, callback_args=name, queue_size=4)
@@ -218,19 +218,11 @@ class SimNode:
 
     def on_tick(self, msg: Time, name: str) -> None:
         """An agent node finished its tick at ``msg.data`` (sim_node's lockstep)."""
-        stamp = msg.data.to_sec()
-        with self.lock:
-            previous = self.ticks.get(name, (-math.inf, 0.0))[0]
-            self.ticks[name] = (max(previous, stamp), time.monotonic())
+        self.ticks.heard(name, msg.data.to_sec(), time.monotonic())
 
     def _wait_for_agents(self) -> None:
         """Holds the clock while an agent that is still reporting lags more than ``~lockstep_lead``."""
-        config = self.p.lockstep
-        while not rospy.is_shutdown():
-            with self.lock:
-                behind = waiting_for(self.ticks, self.ros_t, time.monotonic(), config)
-            if not behind:
-                return
+        while not rospy.is_shutdown() and self.ticks.waiting(self.ros_t, time.monotonic()):
             time.sleep(0.001)
 
     # ---- the loop -----------------------------------------------------------------------
