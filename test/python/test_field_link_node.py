@@ -51,35 +51,44 @@ def two_masters(tmp_path):
             p.wait()
 
 
-def test_a_robots_packets_reach_the_operator_on_its_own_master(two_masters):
-    (robot_master, operator_master), procs = two_masters
-    robot_at, operator_at = f"tcp://127.0.0.1:{_port()}", f"tcp://127.0.0.1:{_port()}"
-    script = str(ROOT / "scripts" / "field_link")
-    # The robot's map frame starts at (10, 0) in the world, the operator's at (0, 0): a point at
-    # (1, 1) in robot_0/map is (11, 1) in operator/map.
-    links = [
-        subprocess.Popen([sys.executable, script, "_name:=robot_0", f"_bind:={robot_at}",
-                          f"_peers:={{operator: '{operator_at}'}}", "_world_pose:=[10.0, 0.0, 0.0]"],
-                         env=_master_env(robot_master, "robot_0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE),
-        subprocess.Popen([sys.executable, script, "_name:=operator", f"_bind:={operator_at}",
-                          f"_peers:={{robot_0: '{robot_at}'}}", "_world_pose:=[0.0, 0.0, 0.0]"],
-                         env=_master_env(operator_master, "operator"), stdout=subprocess.DEVNULL,
-                         stderr=subprocess.PIPE)]
-    sender = subprocess.Popen([sys.executable, str(HELPER), "send", "robot_0"], env=_master_env(robot_master),
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    listener = subprocess.Popen([sys.executable, str(HELPER), "listen", "operator"], env=_master_env(operator_master),
+def _field_link(name: str, master: int, bind: str, peer: str, peer_at: str, pose: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, str(ROOT / "scripts" / "field_link"), f"_name:={name}", f"_bind:={bind}",
+                             f"_peers:={{{peer}: '{peer_at}'}}", f"_world_pose:={pose}"],
+                            env=_master_env(master, name), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+
+def _listen(master: int) -> subprocess.Popen:
+    listener = subprocess.Popen([sys.executable, str(HELPER), "listen", "operator"], env=_master_env(master),
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    procs += [*links, sender, listener]
-    got = []
-    deadline = time.monotonic() + 40
     os.set_blocking(listener.stdout.fileno(), False)
-    while time.monotonic() < deadline and len(got) < 3:
+    return listener
+
+
+def _packets(listener: subprocess.Popen, count: int, timeout: float = 40.0) -> list:
+    got = []
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and len(got) < count:
         line = listener.stdout.readline()
         if line:
             got.append(json.loads(line))
         else:
             time.sleep(0.1)
-    for p in links:
+    return got
+
+
+def test_a_robots_packets_reach_the_operator_on_its_own_master_also_after_it_is_killed(two_masters):
+    (robot_master, operator_master), procs = two_masters
+    robot_at, operator_at = f"tcp://127.0.0.1:{_port()}", f"tcp://127.0.0.1:{_port()}"
+    # The robot's map frame starts at (10, 0) in the world, the operator's at (0, 0): a point at
+    # (1, 1) in robot_0/map is (11, 1) in operator/map.
+    robot_link = _field_link("robot_0", robot_master, robot_at, "operator", operator_at, "[10.0, 0.0, 0.0]")
+    operator_link = _field_link("operator", operator_master, operator_at, "robot_0", robot_at, "[0.0, 0.0, 0.0]")
+    sender = subprocess.Popen([sys.executable, str(HELPER), "send", "robot_0"], env=_master_env(robot_master),
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    listener = _listen(operator_master)
+    procs += [robot_link, operator_link, sender, listener]
+    got = _packets(listener, 3)
+    for p in (robot_link, operator_link):
         assert p.poll() is None, p.stderr.read().decode()[-2000:]
     assert len(got) >= 3, f"the operator received {len(got)} packet(s)"
     first = got[0]
@@ -89,3 +98,20 @@ def test_a_robots_packets_reach_the_operator_on_its_own_master(two_masters):
     assert first["plan_target"] == pytest.approx([12.0, 2.0])
     assert first["known"] >= 20 * 30
     assert [g["seq"] for g in got] == sorted(g["seq"] for g in got)
+
+    # SIGKILL the operator's master, its link and its listener; start them again. The robot's
+    # side is not touched: it connects again by itself and sends the restarted side a whole map.
+    master = procs[1]
+    for p in (listener, operator_link, master):
+        p.kill()
+        p.wait()
+    procs[1] = subprocess.Popen(["rosmaster", "--core", "-p", str(operator_master)], env=_master_env(operator_master),
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.5)
+    operator_link = _field_link("operator", operator_master, operator_at, "robot_0", robot_at, "[0.0, 0.0, 0.0]")
+    listener = _listen(operator_master)
+    procs += [operator_link, listener]
+    again = _packets(listener, 2)
+    assert robot_link.poll() is None
+    assert len(again) >= 2, f"after the restart the operator received {len(again)} packet(s)"
+    assert again[0]["seq"] > got[-1]["seq"] and again[0]["known"] >= 20 * 30  # the whole map, at once
