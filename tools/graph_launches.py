@@ -2,18 +2,22 @@
 """Launches the whole ROS graph (sim.launch) once per seed and counts the missions that reach the goal.
 
     tools/graph_launches.py --mission cave --robots 3 --seeds 0-19 [--rate 10] [--platform kinematic]
-                            [--timeout 900] [--out /tmp/graph_launches]
+                            [--timeout 900] [--out /tmp/graph_launches] [--port P]
 
 Each launch runs `roslaunch bodyguards sim.launch mission:=M robots:=N seed:=S rate:=R exit:=true
 out:=OUT/M_N_S` and is judged by its summary.json (status, safety violations, reach time). One
 line per launch, then `reached K of N launches` (exit status 0 only when all reached safely).
-Needs the catkin setup sourced (`source build/devel/setup.bash`).
+Each launch starts its own ROS master on ``--port`` (default: a free port), so that two of these
+or another roslaunch on the same machine never share one. Needs the catkin setup sourced
+(`source build/devel/setup.bash`).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import socket
 import subprocess
 import sys
 import time
@@ -32,7 +36,15 @@ def seed_range(text: str) -> list:
     return seeds
 
 
-def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path, timeout: float) -> dict:
+def free_port() -> int:
+    """A TCP port nothing listens on now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path, timeout: float,
+           port: int) -> dict:
     """One launch; its summary.json, or a status saying why there is none."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").unlink(missing_ok=True)
@@ -40,7 +52,9 @@ def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out
                f"rate:={rate:g}", f"platform:={platform}", "exit:=true", f"out:={out}"]
     t0 = time.monotonic()
     try:
-        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=timeout, check=False)
+        env = {**os.environ, "ROS_MASTER_URI": f"http://localhost:{port}"}
+        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=timeout, check=False,
+                       env=env)
     except subprocess.TimeoutExpired:
         return {"status": f"no end within {timeout:g} s wall"}
     summary = out / "summary.json"
@@ -60,11 +74,13 @@ def main(argv=None) -> int:
     parser.add_argument("--platform", choices=("kinematic", "stage"), default="kinematic")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds per launch")
     parser.add_argument("--out", type=Path, default=Path("/tmp/graph_launches"))
+    parser.add_argument("--port", type=int, default=0, help="the launches' ROS master port (0: a free one)")
     args = parser.parse_args(argv)
+    port = args.port or free_port()
     reached = 0
     for seed in args.seeds:
         r = launch(args.mission, args.robots, seed, args.rate, args.platform,
-                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout)
+                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout, port)
         ok = r.get("status") == "reached" and r.get("safety_violations", 1) == 0
         reached += ok
         reach = r.get("reach_time_s")
