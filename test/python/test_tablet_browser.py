@@ -8,6 +8,7 @@ restarting the server makes the page reconnect by itself.
 
 from __future__ import annotations
 
+import math
 import signal
 
 import pytest
@@ -65,11 +66,16 @@ def test_the_page_follows_the_mission_and_survives_a_server_restart(page):
     pixels = wait_for("map pixels", lambda: (p := map_pixels(driver))["safe"] > 500 and p)
     assert pixels["occupied"] > 100  # walls the robots mapped, drawn in the legend's black
 
-    # The operator walks its safe path: its position and the path's first point change.
+    # The operator walks its safe path: its position changes, and so does the path shown, or,
+    # on a straight leg to one waypoint, the way left to that waypoint shrinks.
     first = wait_for("the operator moving", lambda: (s := page_state(driver))["operator"]["mode"] == "move" and s)
     later = _wait_sim(driver, 6.0)
     assert (later["operator"]["x"], later["operator"]["y"]) != (first["operator"]["x"], first["operator"]["y"])
-    assert later["path"] != first["path"]
+
+    def ahead(state):
+        return math.dist((state["operator"]["x"], state["operator"]["y"]), state["path"][0]) if state["path"] else 0.0
+
+    assert later["path"] != first["path"] or ahead(later) < ahead(first)
 
     # Heard N s ago: grows while a robot is away, and starts again from zero when it is back.
     seen = {}

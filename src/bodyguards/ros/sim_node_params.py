@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from bodyguards.graph.lockstep import LockstepConfig
@@ -35,7 +35,7 @@ class SimNodeParams:
     fail: str
     pose_noise: float
     range_noise: float
-    lockstep: LockstepConfig
+    lockstep: LockstepConfig = field(default_factory=LockstepConfig)
 
     def faults(self, mission_faults: FaultSpec) -> FaultSpec:
         """The mission's faults with the parameters given in their place."""
