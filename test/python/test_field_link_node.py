@@ -35,8 +35,8 @@ def _master_env(port: int, namespace: str = "") -> dict:
 
 @pytest.fixture
 def two_masters(tmp_path):
-    if not shutil.which("rosmaster"):
-        pytest.skip("needs rosmaster (ROS 1)")
+    # `make test` installs ROS 1 (tools/system_packages.sh): a missing rosmaster is a failure.
+    assert shutil.which("rosmaster"), "rosmaster is not installed (tools/system_packages.sh)"
     ports = [_port(), _port()]
     procs = []
     try:

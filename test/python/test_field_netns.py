@@ -1,12 +1,13 @@
 """The field link between two hosts: two network namespaces joined by a veth pair that loses
 packets, is cut, and comes back. Each end measures its link and gets it back by itself.
 
-The loss comes from ``tc netem`` where the kernel has it, else from nftables (``numgen
-random``): this machine's kernel has no netem ("Specified qdisc kind is unknown"). ZeroMQ runs
+The loss comes from nftables (``numgen random``), which works where ``tc netem`` does not: this
+machine's kernel has no netem ("Specified qdisc kind is unknown"), so no delay is added. ZeroMQ runs
 over TCP, which resends what is lost: 30 % random loss delays heartbeats but does not lose them,
 so the quality stays high while the round trip grows; a cut link loses everything, and the
-quality falls to 0 within a window. Needs root, ``ip``, ``tc`` and ``nft`` (CI has them:
-tools/system_packages.sh); elsewhere the test is skipped with its reason printed (``pytest -rs``).
+quality falls to 0 within a window. Needs ``ip`` and ``nft`` (tools/system_packages.sh
+installs them; missing, the tests fail) and root; where network namespaces cannot be made (not
+root, or a sandbox that forbids them) the tests are skipped with the reason printed (``pytest -rs``).
 Every namespace and link it made is removed, also on failure.
 """
 
@@ -51,10 +52,9 @@ def _drop(ns: str, dev: str, percent: int) -> None:
 
 
 def _netns_or_reason() -> str:
+    """Why network namespaces cannot be made here ("" when they can): the only reasons to skip."""
     if os.geteuid() != 0:
         return "needs root to make network namespaces"
-    if not (shutil.which("ip") and shutil.which("tc") and shutil.which("nft")):
-        return "needs ip and tc (iproute2) and nft (nftables)"
     probe = f"bgprobe{os.getpid()}"
     made = _ip("netns", "add", probe, check=False)
     if made.returncode != 0:
@@ -65,6 +65,9 @@ def _netns_or_reason() -> str:
 
 @pytest.fixture
 def two_hosts():
+    # `make test` installs iproute2 and nftables (tools/system_packages.sh): their absence fails.
+    missing = [tool for tool in ("ip", "nft") if not shutil.which(tool)]
+    assert not missing, f"not installed: {', '.join(missing)} (tools/system_packages.sh)"
     reason = _netns_or_reason()
     if reason:
         pytest.skip(reason)

@@ -39,7 +39,7 @@ def test_a_truncated_frame_is_refused():
     cut = list(parts)
     cut[1] = cut[1][:-5]
     assert _reason(cut) == "auth"
-    assert _reason([b"XXXX", *parts[1:]]) == "malformed"
+    assert _reason([b"BGF0", *parts[1:]]) == "malformed"  # another version's magic
 
 
 def test_a_frame_over_the_size_bound_is_refused_before_it_is_read():

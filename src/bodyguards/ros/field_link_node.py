@@ -82,9 +82,8 @@ def read_params() -> FieldLinkParams:
         name=name, bind=_bind(params.get("bind", "", str), name, addresses),
         peers={k: v for k, v in addresses.items() if k != name},  # one file for the whole team
         world_pose=Pose2D(*pose) if pose else Pose2D(), map_frame=params.get("map_frame", f"{name}/map", str),
-        quality_threshold=params.get("quality_threshold", 0.5, float, minimum=0.0), tick=params.get("tick", 0.05,
-                                                                                                       float,
-                                                                                                       minimum=0.001),
+        quality_threshold=params.get("quality_threshold", 0.5, float, minimum=0.0),
+        tick=params.get("tick", 0.05, float, minimum=0.001),
         link=link)
 
 

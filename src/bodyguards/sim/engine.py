@@ -211,6 +211,8 @@ class Simulation:
         for r in working:
             self.sense(r)
         self.link.step(self, working)
+        for agent in [self.operator, *self.robots]:  # who each hears now (the tablet shows it)
+            agent.view.contacts = agent.runtime.contacts(self.t)
         for agent in [*working, self.operator]:
             self._plan(agent)
         before = self.operator.view.position

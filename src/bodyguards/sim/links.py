@@ -11,8 +11,8 @@
   :meth:`AgentRuntime.receive <bodyguards.agent.runtime.AgentRuntime.receive>`.
 
 Both record the same communication events (a contact after ``event_gap`` apart; ``rule``:
-why a returning robot came) and leave each agent's ``view.contacts`` as the agents heard at
-this step (ideal) or within the runtime's ``contact_timeout`` (packets).
+why a returning robot came); who an agent hears is its runtime's ``contacts``: at this step
+(ideal) or within the runtime's ``contact_timeout`` (packets).
 """
 
 from __future__ import annotations
@@ -72,8 +72,6 @@ class IdealLink:
         """This step's exchanges among the working robots and the operator."""
         for a, b in _pairs(sim, working):
             self._exchange(sim, a, b)
-        for agent in [sim.operator, *sim.robots]:
-            agent.view.contacts = agent.runtime.contacts(sim.t)
 
     def _exchange(self, sim: Simulation, a: Agent, b: Agent) -> None:
         t = sim.t
@@ -161,8 +159,6 @@ class PacketLink:
         for _when, receiver, packet in due:
             if receiver.failed_at is None:
                 receiver.runtime.receive(packet, t)
-        for agent in [sim.operator, *sim.robots]:
-            agent.view.contacts = agent.runtime.contacts(t)
 
     @staticmethod
     def _linked(sim: Simulation, a: Agent, b: Agent) -> bool:
