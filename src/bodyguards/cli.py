@@ -136,6 +136,11 @@ def _add_experiments(suites) -> None:
                         help="world names in worlds/ or mission YAML paths (default office,cave)")
     table1.add_argument("--robots", type=options.positive_int_list, default=[1, 2],
                         help="team sizes, one per case (default 1,2: Case1, Case2)")
+    table1.add_argument("--link", choices=LINK_MODELS, default=SimConfig.link,
+                        help="link model of every run (default ideal: eq:com as the paper states it; "
+                             "docs/simulator.md)")
+    table1.add_argument("--latency", type=options.seconds, default=SimConfig.latency, metavar="S",
+                        help="with --link packets: a packet's time in flight [s]")
     options.add_sweep_arguments(table1, seeds=5, out="results/table1")
 
     sens = suites.add_parser("sensitivity", help="the paper's sensitivity study: velocity ratio or comm range")

@@ -27,6 +27,9 @@ OVERRIDABLE = ("robot_speed", "turn_rate", "operator_speed", "sensor_range", "de
 # Faults a sweep may inject in place of the mission's (bodyguards.world.faults): values >= 0;
 # ``fail_robot`` (an index) and ``fail_time`` [s] go together and make one robot fail.
 FAULT_OVERRIDES = ("packet_loss", "pose_noise", "range_noise", "fail_robot", "fail_time")
+# Simulator settings a sweep may change (bodyguards.sim.config.SimConfig): the link model by
+# name ("ideal", "packets") and a packet's latency [s].
+SIM_OVERRIDES = ("link", "latency")
 
 RunKey = Tuple[str, str, int, int, str]
 
@@ -43,11 +46,15 @@ def world_label(world: str) -> str:
     return world_path(world).stem
 
 
-def overrides_text(overrides: Optional[Mapping[str, float]]) -> str:
-    """Canonical JSON of parameter overrides (``""`` for none), the ``overrides`` column."""
+def overrides_text(overrides: Optional[Mapping[str, Any]]) -> str:
+    """Canonical JSON of parameter overrides (``""`` for none), the ``overrides`` column.
+
+    Values are numbers, except the link model's name (``link``), which stays a string.
+    """
     if not overrides:
         return ""
-    return json.dumps({k: float(v) for k, v in sorted(overrides.items())}, sort_keys=True)
+    return json.dumps({k: v if isinstance(v, str) else float(v) for k, v in sorted(overrides.items())},
+                      sort_keys=True)
 
 
 def run_key(world: str, method: str, robots: int, seed: int, overrides: Optional[Mapping[str, float]]) -> RunKey:
@@ -83,7 +90,7 @@ def _strategy(method: str):
 
 
 def run_task(world: str, method: str, robots: int, seed: int,
-             overrides: Optional[Mapping[str, float]] = None, end_on_violation: bool = False) -> Dict[str, Any]:
+             overrides: Optional[Mapping[str, Any]] = None, end_on_violation: bool = False) -> Dict[str, Any]:
     """Runs one mission to its end (goal, unreachable, or the mission's own ``time_limit``).
 
     Args:
@@ -92,7 +99,8 @@ def run_task(world: str, method: str, robots: int, seed: int,
         robots: team size.
         seed: jitter seed of adversaries and robot starts.
         overrides: mission fields to replace (``robot_speed``, ``operator_speed``, ``comm_range``, ...),
-            and faults to inject in place of the mission's (:data:`FAULT_OVERRIDES`).
+            faults to inject in place of the mission's (:data:`FAULT_OVERRIDES`), and the
+            link model with its latency (:data:`SIM_OVERRIDES`; default the ideal link).
         end_on_violation: end the run ``violated`` at the operator's first safety violation
             (``SimConfig.end_on_violation``): it can no longer succeed.
 
@@ -106,11 +114,13 @@ def run_task(world: str, method: str, robots: int, seed: int,
     from bodyguards.sim.runner import build_simulation
 
     given = dict(overrides or {})
-    overrides = {k: v for k, v in given.items() if k not in FAULT_OVERRIDES}
+    overrides = {k: v for k, v in given.items() if k not in FAULT_OVERRIDES + SIM_OVERRIDES}
     faults = {k: float(v) for k, v in given.items() if k in FAULT_OVERRIDES}
+    link = {k: v for k, v in given.items() if k in SIM_OVERRIDES}
     unknown = sorted(set(overrides) - set(OVERRIDABLE))
     if unknown:
-        raise ValueError(f"cannot override {', '.join(unknown)} (allowed: {', '.join(OVERRIDABLE + FAULT_OVERRIDES)})")
+        raise ValueError(f"cannot override {', '.join(unknown)} "
+                         f"(allowed: {', '.join(OVERRIDABLE + FAULT_OVERRIDES + SIM_OVERRIDES)})")
     bad = sorted(k for k, v in overrides.items() if not float(v) > 0)
     if bad:
         raise ValueError(f"overrides must be > 0: {', '.join(f'{k}={overrides[k]}' for k in bad)}")
@@ -119,7 +129,10 @@ def run_task(world: str, method: str, robots: int, seed: int,
         mission = dataclasses.replace(mission, **{k: float(v) for k, v in overrides.items()})
     from bodyguards.sim.config import SimConfig
 
-    config = SimConfig(time_limit=mission.time_limit, end_on_violation=True) if end_on_violation else None
+    config = None
+    if end_on_violation or link:
+        config = SimConfig(time_limit=mission.time_limit, end_on_violation=end_on_violation,
+                           link=str(link.get("link", "ideal")), latency=float(link.get("latency", 0.0)))
     sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots, config=config,
                            faults=fault_spec(mission.faults, faults) if faults else None)
     t0 = time.perf_counter()

@@ -33,14 +33,14 @@ class RunSpec:
         method: method name.
         robots: team size.
         seed: jitter seed.
-        overrides: ``(field, value)`` pairs of mission overrides.
+        overrides: ``(field, value)`` pairs of overrides (:func:`~bodyguards.bench.runs.run_task`).
     """
 
     world: str
     method: str
     robots: int
     seed: int
-    overrides: Tuple[Tuple[str, float], ...] = ()
+    overrides: Tuple[Tuple[str, Any], ...] = ()
 
     @classmethod
     def make(cls, world: str, method: str, robots: int, seed: int,

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import statistics
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
@@ -57,9 +58,16 @@ def table1_task(world: str, method: str, robots: int, seed: int,
     return run_task(world, method, robots, seed, overrides, end_on_violation=True)
 
 
-def table1_specs(worlds: Sequence[str], methods: Sequence[str], robots: Sequence[int], seeds: int) -> List[RunSpec]:
-    """Every run of the table: worlds x team sizes x methods x seeds ``0..seeds-1``."""
-    return [RunSpec.make(w, m, r, s) for w in worlds for r in robots for m in methods for s in range(seeds)]
+def table1_specs(worlds: Sequence[str], methods: Sequence[str], robots: Sequence[int], seeds: int,
+                 link: str = "ideal", latency: float = 0.0) -> List[RunSpec]:
+    """Every run of the table: worlds x team sizes x methods x seeds ``0..seeds-1``.
+
+    Runs on the ideal link carry no override (their keys are those of earlier ``runs.csv``
+    files); any other link model is the run's ``link`` and ``latency`` overrides.
+    """
+    overrides = {} if link == "ideal" and latency == 0.0 else {"link": link, "latency": float(latency)}
+    return [RunSpec.make(w, m, r, s, overrides) for w in worlds for r in robots for m in methods
+            for s in range(seeds)]
 
 
 def cell_stats(rows: Sequence[Mapping[str, Any]]) -> CellStats:
@@ -239,7 +247,10 @@ def main(args) -> int:
     worlds = check_worlds(args.worlds)
     if methods is None or worlds is None:
         return 2
-    specs = table1_specs(worlds, methods, args.robots, args.seeds)
+    if args.latency and args.link == "ideal":
+        print("error: --latency: only with --link packets (the ideal link has no packets to delay)", file=sys.stderr)
+        return 2
+    specs = table1_specs(worlds, methods, args.robots, args.seeds, args.link, args.latency)
     out = Path(args.out)
     runs = RunsFile(out / "runs.csv")
     report = sweep_command(specs, runs, args.workers, args.scheduler, task=table1_task)
