@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bodyguards import core
-from bodyguards.strategy.operator import OperatorParams, plan_operator, safe_operator_map
+from bodyguards.strategy.operator import OperatorParams, pick_frontier, plan_operator, safe_operator_map
 from conftest import ascii_grid
 
 PARAMS = OperatorParams(risk_range=2.0, sample_step=0.2, min_cluster_size=1)
@@ -57,7 +57,7 @@ def test_operator_waits_when_nothing_safe_is_left():
     assert plan.path == ()
 
 
-@pytest.mark.parametrize("field", ["risk_range", "sample_step", "min_cluster_size", "hole_area"])
+@pytest.mark.parametrize("field", ["risk_range", "sample_step", "min_cluster_size", "hole_area", "tie_margin"])
 def test_bad_parameters_are_named(field):
     with pytest.raises(ValueError, match=field):
         OperatorParams(**{field: -1})
@@ -84,3 +84,30 @@ def test_bench_safety_mission_170_is_safe_now():
 
     row = safety_task(mission_world(170), "bodyguards", team_size(170), 170)
     assert row["status"] == "reached" and row["safety_violations"] == 0
+
+
+# The operator stands beside an unknown cell (a frontier at its feet); the corridor runs on to
+# a second frontier towards the goal: chi is the same both ways (g from its feet takes the
+# corridor), and only the second one gets the operator anywhere.
+CORRIDOR = ascii_grid([
+    "##########",
+    "#........?",
+    "#?########",
+])
+
+
+def test_of_equally_good_frontiers_the_operator_walks_to_the_farthest():
+    params = OperatorParams(risk_range=2.0, sample_step=0.2, min_cluster_size=1, hole_area=0.0,
+                            potential_zones=False, tie_margin=0.5)
+    plan = plan_operator((1.5, 1.5), CORRIDOR, [], (9.5, 1.5), params)
+    assert plan.target == (8.5, 1.5)
+    assert plan.estimate == pytest.approx(8.0)
+    assert math.dist(plan.path[-1], (8.5, 1.5)) < 1e-9
+
+
+def test_pick_frontier_takes_the_farthest_within_the_margin_and_argmin_without_one():
+    near = np.array([0.0, 7.0, 3.0])
+    assert pick_frontier(near, np.array([8.0, 8.2, 9.5]), 0.5) == 1
+    assert pick_frontier(near, np.array([8.0, 8.2, 9.5]), 0.0) == 0  # the paper's argmin
+    assert pick_frontier(near, np.array([9.0, 8.0, 8.1]), 0.5) == 1
+    assert pick_frontier(near, np.array([8.0, 9.0, np.inf]), 0.5) == 0

@@ -30,6 +30,8 @@ class OperatorParams:
         simplify: shortcut the A* path with OMPL (never longer, never leaving safe space).
         potential_zones: compute potential risk zones (``def:TEZ``); off, only known risk
             regions are unsafe (the N-PRZ baseline).
+        tie_margin: frontiers whose ``chi`` is within this of the best are equally good, and
+            the operator heads for the farthest of them (:func:`pick_frontier`) [m], >= 0.
     """
 
     risk_range: float = 3.0
@@ -38,6 +40,7 @@ class OperatorParams:
     hole_area: float = 0.3
     simplify: bool = True
     potential_zones: bool = True
+    tie_margin: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("risk_range", "sample_step"):
@@ -47,6 +50,8 @@ class OperatorParams:
             raise ValueError(f"min_cluster_size: must be >= 1, got {self.min_cluster_size}")
         if not self.hole_area >= 0:
             raise ValueError(f"hole_area: must be >= 0, got {self.hole_area}")
+        if not (math.isfinite(self.tie_margin) and self.tie_margin >= 0):
+            raise ValueError(f"tie_margin: must be a finite number >= 0 [m], got {self.tie_margin}")
 
 
 @dataclass(frozen=True)
@@ -85,9 +90,31 @@ def safe_operator_map(view: core.GridMap, adversaries: Sequence[core.Adversary],
                          min_cluster_size=params.min_cluster_size, sight=view)
 
 
-def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int
-                  ) -> Tuple[Optional[core.Frontier], float]:
-    """Best frontier by ``chi(p, f, p_G)`` on ``safe`` and its value [m].
+def pick_frontier(near: np.ndarray, chi: np.ndarray, tie_margin: float) -> int:
+    """``eq:temporary-h-goal``: the index of the frontier to head for, by ``chi = d + g`` [m].
+
+    ``g`` may run through known free space, so a frontier at the operator's feet is never
+    worse than one farther along the same route: ``g`` from it can take the very path that
+    ``d`` to the farther one takes. The plain argmin then keeps the operator standing at a
+    zone's edge while a safe corridor beside it leads the same way (office, 2 robots, seed 0:
+    250 s at one tree in the west street). Of the frontiers within ``tie_margin`` of the best,
+    the operator heads for the farthest (largest ``near``, the known-safe distance ``d``): it
+    walks what it can walk now instead of waiting for a zone to be cleared (an extension).
+
+    Args:
+        near: ``d(p, f)`` per frontier [m].
+        chi: ``d + g`` per frontier [m], finite for at least one.
+        tie_margin: [m], >= 0; 0 is the paper's plain argmin.
+    """
+    if tie_margin == 0:
+        return int(np.argmin(chi))  # the paper's rule: the first best
+    ties = np.flatnonzero(chi <= float(np.min(chi)) + tie_margin)
+    return int(ties[np.argmax(near[ties])])
+
+
+def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int,
+                  tie_margin: float) -> Tuple[Optional[core.Frontier], float]:
+    """The frontier to head for by ``chi(p, f, p_G)`` on ``safe`` (:func:`pick_frontier`) and its value [m].
 
     ``d`` and ``g`` are wanted at the frontiers' representatives only: searches that stop once
     those are settled (:func:`~bodyguards.core.distances_to`).
@@ -96,8 +123,11 @@ def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, mi
     if not fronts:
         return None, math.inf
     reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
-    chi = core.distances_to(safe, position, reps) + core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
-    k = int(np.argmin(chi))
+    near = core.distances_to(safe, position, reps)
+    chi = near + core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
+    if not np.isfinite(chi).any():
+        return None, math.inf
+    k = pick_frontier(near, chi, tie_margin)
     return fronts[k], float(chi[k])
 
 
@@ -122,7 +152,7 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
         if math.isfinite(direct):
             target, estimate, to_goal = goal, direct, True
     if target is None:
-        best, estimate = via_estimates(safe, position, goal, params.min_cluster_size)
+        best, estimate = via_estimates(safe, position, goal, params.min_cluster_size, params.tie_margin)
         if best is None or not math.isfinite(estimate):
             return OperatorPlan((), position, math.inf, False)
         target = best.representative

@@ -15,7 +15,7 @@ from typing import List, Optional, Tuple
 import numpy as np
 
 from bodyguards import core
-from bodyguards.strategy.operator import OperatorParams, safe_operator_map
+from bodyguards.strategy.operator import OperatorParams, pick_frontier, safe_operator_map
 
 Point = core.Point
 
@@ -60,6 +60,7 @@ class ViaEstimate:
     goal_via: np.ndarray  # g(f, p_G) at each frontier representative [m]
     goal_cell: Tuple[int, int]
     goal_free: bool
+    tie_margin: float  # OperatorParams.tie_margin [m]
 
     def chi(self, point: Point) -> float:
         """The operator's estimated distance [m] from ``point`` to ``p_G`` (inf if none)."""
@@ -75,10 +76,11 @@ class ViaEstimate:
         if self.rows.size == 0:
             return None, math.inf
         reps = np.stack([self.cols, self.rows], axis=1).astype(np.int32)
-        via = core.distances_to(self.safe, point, reps) + self.goal_via
-        k = int(np.argmin(via))
-        if not math.isfinite(via[k]):
+        near = core.distances_to(self.safe, point, reps)
+        via = near + self.goal_via
+        if not np.isfinite(via).any():
             return None, math.inf
+        k = pick_frontier(near, via, self.tie_margin)
         return (int(self.cols[k]), int(self.rows[k])), float(via[k])
 
     def moves_from(self, point: Point) -> bool:
@@ -103,4 +105,4 @@ def via_estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal
     else:
         goal_via = np.empty(0, dtype=np.float64)
     goal_free = bool(safe.known_free()[gy, gx])
-    return ViaEstimate(safe, rows, cols, goal_via, (gx, gy), goal_free)
+    return ViaEstimate(safe, rows, cols, goal_via, (gx, gy), goal_free, params.tie_margin)

@@ -22,6 +22,7 @@ where the operator stops and waits, and then waits there as BodyGuards robots do
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Optional
 
 from bodyguards import core
@@ -32,6 +33,12 @@ from bodyguards.strategy.returns import ReturnParams
 from bodyguards.strategy.robot import RETURN_BY_NEWS, BodyGuardsRobot, RobotParams, estimate_operator
 
 RETURN_BY_TIMER = "timer"  # ``memory["return_rule"]`` of a TTC return
+
+
+def deciding_alone(params: Optional[RobotParams]) -> RobotParams:
+    """``params`` for a baseline robot: it decides its returns alone, as the paper's robots do
+    (BodyGuards' ``one_courier`` coordination is off)."""
+    return replace(params or RobotParams(), one_courier=False)
 
 
 def has_news(robot: AgentView) -> bool:
@@ -87,7 +94,7 @@ class EventTriggeredRobot(BodyGuardsRobot):
 
     def __init__(self, params: Optional[RobotParams] = None, return_params: Optional[ReturnParams] = None,
                  news_test: bool = True, operator: Optional[OperatorParams] = None):
-        super().__init__(params, return_params, operator)
+        super().__init__(deciding_alone(params), return_params, operator)
         self.news_test = news_test
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
@@ -122,7 +129,7 @@ class TimeTriggeredRobot(BodyGuardsRobot):
     def __init__(self, period: float = 60.0, params: Optional[RobotParams] = None):
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"period: must be a finite number > 0 [s], got {period!r}")
-        super().__init__(params)
+        super().__init__(deciding_alone(params))
         self.period = period
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
