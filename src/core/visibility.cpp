@@ -87,16 +87,20 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells) {
   return t;
 }
 
+/// The template of @p radius_cells (positive and finite), built once per radius and shared.
+/// Keyed by the exact radius: a template depends on every bit of it (its floor, and r^2
+/// against each offset), so radii rounded to one key would all get whichever template was
+/// built first. 6.0 cells asked as 0.3 m at 0.05 m is 5.999999999999999 cells, a disc
+/// without the four cells at 6: keyed as 6 cells, it stood for 3 m at 0.5 m in later calls.
 std::shared_ptr<const DiscTemplate> discTemplate(double radius_cells) {
   static std::mutex mutex;
-  static std::map<long long, std::shared_ptr<const DiscTemplate>> cache;
-  const long long key = std::llround(radius_cells * 1e6);
+  static std::map<double, std::shared_ptr<const DiscTemplate>> cache;
   std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(key);
+  auto it = cache.find(radius_cells);
   if (it != cache.end()) return it->second;
   if (cache.size() >= 32) cache.clear();  // bounded: radii come from a few configs
   auto t = buildTemplate(radius_cells);
-  cache.emplace(key, t);
+  cache.emplace(radius_cells, t);
   return t;
 }
 

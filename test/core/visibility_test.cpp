@@ -20,6 +20,28 @@ TEST(LosDisc, OpenDiscHoldsEveryCellWithinTheRadius) {
   EXPECT_FALSE(m[g.view().index(7, 6)]);
 }
 
+namespace {
+
+/// Cells of the disc of @p radius [cells] from the middle of @p g.
+int discCells(const AsciiGrid& g, double radius) {
+  LosConfig cfg;
+  cfg.radius = radius;
+  return countSet(losDisc(g.view(), {10, 10}, cfg));
+}
+
+}  // namespace
+
+TEST(LosDisc, ARadiusAHairUnderAWholeNumberIsNotTakenForIt) {
+  // Discs are cached per radius: a hair under 7 cells (as 6 cells asked as 0.3 m at 0.05 m is
+  // 5.999999999999999) lacks the four cells at 7 on the axes, whichever is asked first.
+  const AsciiGrid g(std::vector<std::string>(21, "....................."));
+  // Cells with dx^2 + dy^2 <= 49: 149; <= 81: 253.
+  EXPECT_EQ(discCells(g, 7.0), 149);
+  EXPECT_EQ(discCells(g, std::nextafter(7.0, 0.0)), 149 - 4);
+  EXPECT_EQ(discCells(g, std::nextafter(9.0, 0.0)), 253 - 4);
+  EXPECT_EQ(discCells(g, 9.0), 253);
+}
+
 TEST(LosDisc, AWallBlocksSight) {
   const AsciiGrid g({
       ".......",

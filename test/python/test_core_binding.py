@@ -164,3 +164,28 @@ def test_returned_arrays_outlive_their_grid():
     del grid
     assert field[1, 2] == pytest.approx(1 + math.sqrt(2))
     assert isinstance(_core.Traversal.KNOWN_FREE, _core.Traversal)
+
+
+def _disc_cells(radius_cells: float) -> int:
+    """Cells of the line-of-sight disc of ``radius_cells`` in the middle of a free 21 x 21 grid."""
+    grid = core.GridMap(np.zeros((21, 21), np.int8), 1.0)
+    return int(np.count_nonzero(core.los_disc(grid, (10.5, 10.5), radius_cells)))
+
+
+@pytest.mark.parametrize("whole", [7.0, 9.0])
+@pytest.mark.parametrize("just_below_first", [False, True])
+def test_a_disc_depends_on_its_exact_radius_not_on_what_was_asked_before(whole, just_below_first):
+    """A hair under a whole number of cells leaves out the four cells at that distance, in
+    either order: the core's disc cache must not hand one radius the other's disc.
+
+    6 cells asked as 0.3 m at 0.05 m is 5.999999999999999 cells; cached as 6 cells, it gave
+    every later 3 m sensor at 0.5 m that disc (the property tests draw such radii), and
+    missions of test_faults, test_record and test_sim_rules timed out now and then.
+    """
+    below = math.nextafter(whole, 0.0)
+    order = [below, whole] if just_below_first else [whole, below]
+    counts = dict(zip(order, [_disc_cells(r) for r in order]))
+    offsets = np.arange(-10, 11)
+    squared = offsets[:, None] ** 2 + offsets[None, :] ** 2
+    assert counts[whole] == np.count_nonzero(squared <= whole**2)
+    assert counts[below] == counts[whole] - 4
