@@ -8,11 +8,15 @@ so a hit is an input equal to an earlier one, never a stale result: a dict compa
 full after their hashes match. Arrays handed out are made read-only, so that no caller can
 change a result another caller will be given (numpy raises on a write instead).
 
+Memos are shared by every thread of a process (a Dask worker runs missions in threads), so
+each one changes its entries under a lock; the function itself is computed outside it.
+
 ``memo_stats()`` tells the hit rate of each memo (``bodyguards run --profile`` prints it).
 """
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from contextlib import contextmanager
 from typing import Any, Callable, Dict, Hashable, Iterator, Tuple
@@ -22,6 +26,7 @@ import numpy as np
 DEFAULT_SIZE = 32  # distinct inputs kept per function
 _MEMOS: Dict[str, Memo] = {}
 _ENABLED = [True]  # off inside disabled(): every call computes (benchmarks time the core itself)
+_MISSING = object()  # not in a memo (None is a result: fill_unknown_holes' "nothing filled")
 
 
 def array_key(array: np.ndarray | None) -> Hashable:
@@ -65,27 +70,42 @@ class Memo:
         self.hits = 0
         self.misses = 0
         self._entries: OrderedDict[Hashable, Any] = OrderedDict()
+        self._lock = threading.Lock()
         _MEMOS[name] = self
 
     def get(self, key: Hashable, compute: Callable[[], Any]) -> Any:
-        """The result for ``key``: an earlier one if the inputs were seen, else ``compute()``, frozen."""
+        """The result for ``key``: an earlier one if the inputs were seen, else ``compute()``, frozen.
+
+        Safe from several threads: without the lock another thread's insertion could evict
+        ``key`` between finding it and reading it. Two threads missing the same key at once
+        both compute it; their results are equal, and the last one is kept.
+        """
         if not _ENABLED[0]:
             return freeze(compute())
-        entries = self._entries
-        if key in entries:
-            entries.move_to_end(key)
-            self.hits += 1
-            return entries[key]
-        self.misses += 1
+        with self._lock:
+            value = self._entries.get(key, _MISSING)
+            if value is not _MISSING:
+                self._entries.move_to_end(key)
+                self.hits += 1
+                return value
+            self.misses += 1
         value = freeze(compute())
-        entries[key] = value
-        if len(entries) > self.size:
-            entries.popitem(last=False)
+        self._keep(key, value)
         return value
+
+    def _keep(self, key: Hashable, value: Any) -> None:
+        """Stores ``value`` for ``key`` as the most recent entry, forgetting the oldest beyond ``size``."""
+        with self._lock:
+            entries = self._entries
+            entries[key] = value
+            entries.move_to_end(key)
+            while len(entries) > self.size:
+                entries.popitem(last=False)
 
     def clear(self) -> None:
         """Forgets every result (the counts stay)."""
-        self._entries.clear()
+        with self._lock:
+            self._entries.clear()
 
 
 @contextmanager
