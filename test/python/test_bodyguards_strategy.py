@@ -11,7 +11,8 @@ import pytest
 from bodyguards import cli
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
-from bodyguards.strategy.robot import BodyGuardsRobot, estimate_operator
+from bodyguards.strategy.courier import courier
+from bodyguards.strategy.robot import estimate_operator
 from bodyguards.strategy.robot_params import RobotParams
 from conftest import ascii_grid
 
@@ -202,21 +203,23 @@ def test_the_zone_of_the_frontier_ahead_stops_the_operator_too():
 
 
 def _courier_view(name, peer, peer_mode, contacts):
-    """A planner with one courier per news, and ``name``'s view: ``peer``'s plan heard at 10 s."""
+    """Parameters with one courier per news, and ``name``'s view: ``peer``'s plan heard at 10 s."""
     grid = ascii_grid([".........."])
     view = AgentView(name, int(name[-1]), (0.5, 0.5), Knowledge.unknown_like(grid), PARAMS,
                      peer_plans={peer: (10.0, Plan(((2.5, 0.5),), peer_mode, (2.5, 0.5)))}, contacts=contacts)
-    return BodyGuardsRobot(RobotParams(one_courier=True)), view
+    return RobotParams(one_courier=True), view
 
 
 def test_of_two_robots_in_contact_only_the_lower_index_carries_the_news_back():
-    robot, view = _courier_view("robot_1", "robot_0", "return", {"robot_0", "operator"})
-    assert robot._courier(11.0, view) == "robot_0"  # robot_0 is on its way: robot_1 explores on
-    robot, view = _courier_view("robot_1", "robot_0", "explore", {"robot_0"})
-    assert robot._courier(11.0, view) is None  # robot_0 is not going back
-    robot, view = _courier_view("robot_1", "robot_0", "return", set())
-    assert robot._courier(11.0, view) is None  # out of contact: their news may differ
-    robot, view = _courier_view("robot_1", "robot_0", "return", {"robot_0"})
-    assert robot._courier(20.0, view) is None  # heard too long ago
-    robot, view = _courier_view("robot_0", "robot_1", "return", {"robot_1"})
-    assert robot._courier(11.0, view) is None  # a higher index never holds the lower one back
+    params, view = _courier_view("robot_1", "robot_0", "return", {"robot_0", "operator"})
+    assert courier(11.0, view, params) == "robot_0"  # robot_0 is on its way: robot_1 explores on
+    params, view = _courier_view("robot_1", "robot_0", "explore", {"robot_0"})
+    assert courier(11.0, view, params) is None  # robot_0 is not going back
+    params, view = _courier_view("robot_1", "robot_0", "return", set())
+    assert courier(11.0, view, params) is None  # out of contact: their news may differ
+    params, view = _courier_view("robot_1", "robot_0", "return", {"robot_0"})
+    assert courier(20.0, view, params) is None  # heard too long ago
+    params, view = _courier_view("robot_0", "robot_1", "return", {"robot_1"})
+    assert courier(11.0, view, params) is None  # a higher index never holds the lower one back
+    _, view = _courier_view("robot_1", "robot_0", "return", {"robot_0"})
+    assert courier(11.0, view, RobotParams(one_courier=False)) is None  # each decides alone

@@ -15,6 +15,7 @@ from typing import List, Optional, Sequence, Tuple
 from bodyguards import core
 from bodyguards.agent.names import robot_index
 from bodyguards.agent.strategy_api import AgentView, Plan
+from bodyguards.strategy.courier import courier
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, plan_operator
@@ -122,7 +123,7 @@ class BodyGuardsRobot:
         mem = robot.memory
         plan = robot.plan
         if plan.mode in ("return", "wait") and not contacted and plan.target not in _appointment_points(robot):
-            if self._courier(t, robot) is not None and plan.mode == "return":
+            if courier(t, robot, self.params) is not None and plan.mode == "return":
                 # A peer beside it carries the same news to the operator: explore on instead.
                 mem["next_return_check"] = t + self.params.return_period
                 return self._explore(t, robot)
@@ -305,21 +306,6 @@ class BodyGuardsRobot:
             return Plan((), "idle")
         return Plan(path.waypoints, "explore", goal)
 
-    def _courier(self, t: float, robot: AgentView) -> Optional[str]:
-        """A robot of lower index in contact now that is on its way to the operator, if any.
-
-        Robots in contact have merged their knowledge: what one brings the operator, the
-        other would bring again. One of them goes (the lower index, as in exploration's yield)
-        and the other explores on (an extension: the paper's robots decide alone).
-        """
-        if not self.params.one_courier:
-            return None
-        for name, (heard, plan) in robot.peer_plans.items():
-            if (name in robot.contacts and robot_index(name) < robot.index and plan.mode in ("return", "wait")
-                    and t - heard <= self.params.courier_heard):
-                return name
-        return None
-
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
         """``explore``, or a return event (``eq:sub-problem``, ``eq:robot-plan``) when it pays.
 
@@ -338,7 +324,7 @@ class BodyGuardsRobot:
             return (search_plan(robot) or explore) if explore.mode == "idle" else explore
         if t < mem.get("next_return_check", -math.inf) and explore.mode != "idle":
             return explore
-        if explore.mode != "idle" and self._courier(t, robot) is not None:
+        if explore.mode != "idle" and courier(t, robot, self.params) is not None:
             return explore  # a peer beside it is already bringing the same news
         mem["next_return_check"] = t + self.params.return_period
         estimate = estimate_operator(robot, t)

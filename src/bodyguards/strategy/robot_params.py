@@ -30,7 +30,7 @@ class RobotParams:
         clear_blockers: a frontier whose potential risk zone first cuts the operator's best
             route to the goal costs only the robot's travel (:func:`operator_blocker`).
         one_courier: of robots in contact, only the lowest-index one on its way to the operator
-            brings it their (merged) news; the others explore on (``BodyGuardsRobot._courier``).
+            brings it their (merged) news; the others explore on (:mod:`~bodyguards.strategy.courier`).
         courier_heard: a peer's return counts only if its plan was heard this recently [s].
         late_allowance: a return may make the robot this late for its next ring meeting [s]
             (its peer waits ``meeting_timeout`` for it); later returns move the meeting only
