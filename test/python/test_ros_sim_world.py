@@ -9,21 +9,32 @@ import numpy as np
 import pytest
 
 from bodyguards import core
-from bodyguards.graph.sim_world import SimWorld
+from bodyguards.graph.sim_world import PlannedElsewhere, SimWorld
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.runner import build_simulation
-from bodyguards.strategy.bodyguards import BodyGuardsStrategy
 from bodyguards.world.mission import load_mission
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 
 
 def world(mission: str = "tiny_rooms", robots: int = 1) -> SimWorld:
-    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=3, robots=robots,
-                           config=SimConfig(dt=0.5, time_limit=600.0))
+    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), PlannedElsewhere("bodyguards"), seed=3,
+                           robots=robots, config=SimConfig(dt=0.5, time_limit=600.0))
     w = SimWorld(sim)
     assert w.start() is None
     return w
+
+
+def test_the_world_never_plans_for_the_agent_nodes():
+    """Every world here is built with :class:`PlannedElsewhere`: a planner call would raise."""
+    w = world(robots=2)
+    for _ in range(20):
+        w.step()
+    assert w.sim.t > 0 and w.sim.status is None
+    with pytest.raises(RuntimeError, match="robot_0: the graph's world does not plan; robot_node does"):
+        w.sim.strategy.plan_robot(0.0, w.sim.robots[0].view)
+    with pytest.raises(RuntimeError, match="operator: the graph's world does not plan"):
+        w.sim.strategy.plan_operator(0.0, w.sim.operator.view)
 
 
 def test_each_agent_frame_is_the_world_moved_to_its_start_on_the_truth_lattice():
@@ -125,8 +136,8 @@ def test_robots_see_only_by_their_own_sensing():
 
 
 def faulty_world(faults, robots: int = 1, mission: str = "tiny_rooms") -> SimWorld:
-    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), BodyGuardsStrategy(), seed=3, robots=robots,
-                           config=SimConfig(dt=0.5, time_limit=600.0), faults=faults)
+    sim = build_simulation(load_mission(WORLDS / f"{mission}.yaml"), PlannedElsewhere("bodyguards"), seed=3,
+                           robots=robots, config=SimConfig(dt=0.5, time_limit=600.0), faults=faults)
     w = SimWorld(sim)
     assert w.start() is None
     return w

@@ -62,12 +62,34 @@ class Navigation:
     reason: str = ""
 
 
+class PlannedElsewhere:
+    """The strategy slot of a graph's world: its agents plan in their own nodes.
+
+    The world needs a method only to name it (``summary.json``'s ``method``); a planner call
+    here would mean the world planned for an agent behind the nodes' back, so it raises.
+
+    Args:
+        name: the method the agent nodes run.
+    """
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def plan_robot(self, t: float, robot) -> Plan:
+        """Never: robots plan in robot_node."""
+        raise RuntimeError(f"{robot.name}: the graph's world does not plan; robot_node does ({self.name})")
+
+    def plan_operator(self, t: float, operator) -> Plan:
+        """Never: the operator plans in operator_node."""
+        raise RuntimeError(f"{operator.name}: the graph's world does not plan; operator_node does ({self.name})")
+
+
 class SimWorld:
     """A :class:`Simulation` stepped without its strategy: motion comes from goals and paths.
 
     Args:
         sim: the simulation (``build_simulation`` of a mission, seeded); its strategy is
-            never called here.
+            never called here (sim_node gives it :class:`PlannedElsewhere`).
         robot_frames: tracked robots: each robot's map frame (its start pose) in the world
             frame, one per robot; the robots are placed there. None: the world moves them.
 

@@ -44,7 +44,7 @@ from bodyguards.agent.names import robot_index
 from bodyguards.graph import briefing
 from bodyguards.graph.lockstep import AgentTicks
 from bodyguards.graph.planning_times import add_report, check_report
-from bodyguards.graph.sim_world import SimWorld
+from bodyguards.graph.sim_world import PlannedElsewhere, SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
@@ -57,7 +57,6 @@ from bodyguards.ros.sim_stage import StageRobots, robot_frames
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.metrics import format_summary, summary
 from bodyguards.sim.runner import build_simulation
-from bodyguards.strategy.registry import METHODS
 
 
 class SimNode:
@@ -74,7 +73,7 @@ class SimNode:
             mission = load_mission(path)
             config = SimConfig(dt=p.dt, time_limit=p.time_limit or mission.time_limit)
             faults = p.faults(mission.faults)
-            sim = build_simulation(mission, METHODS[p.method](), seed=p.seed, robots=p.robots or None,
+            sim = build_simulation(mission, PlannedElsewhere(p.method), seed=p.seed, robots=p.robots or None,
                                    comm_range=p.comm_range if p.comm_range > 0 else None, config=config,
                                    faults=faults)
         except (WorldError, OSError, ValueError) as err:
