@@ -7,7 +7,6 @@ import sys
 
 from bodyguards import __version__
 from bodyguards.bench import options
-from bodyguards.sim.config import LINK_MODELS, SimConfig
 
 # `bodyguards bench SUITE` -> the module in bodyguards.bench whose main(args) runs it (imported on use).
 BENCH_MODULES = {"core": "core_bench", "sim": "sim_bench", "table1": "table1", "safety": "safety_bench",
@@ -90,11 +89,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--time-limit", type=float, default=None, help="simulated time limit [s] (default: the mission's)")
     run.add_argument("--end-on-violation", action="store_true",
                      help="end the mission 'violated' at the operator's first safety violation")
-    run.add_argument("--link", choices=LINK_MODELS, default=SimConfig.link,
-                     help="what agents in contact hear of each other: ideal (both ways at once) or packets "
-                          "(one-way packets, as the ROS graph sends them; docs/simulator.md)")
-    run.add_argument("--latency", type=options.seconds, default=SimConfig.latency, metavar="S",
-                     help="with --link packets: a packet's time in flight [s]")
+    options.add_link_arguments(run, "what agents in contact hear of each other: ideal (both ways at once) or "
+                                    "packets (one-way packets, as the ROS graph sends them; docs/simulator.md)")
     run.add_argument("--bag", action="store_true", help="write mission.bag (ROS 1, via rosbags)")
     run.add_argument("--plot", action="store_true", help="write mission.png and timeline.png")
     run.add_argument("--gif", action="store_true", help="write mission.gif")
@@ -136,11 +132,8 @@ def _add_experiments(suites) -> None:
                         help="world names in worlds/ or mission YAML paths (default office,cave)")
     table1.add_argument("--robots", type=options.positive_int_list, default=[1, 2],
                         help="team sizes, one per case (default 1,2: Case1, Case2)")
-    table1.add_argument("--link", choices=LINK_MODELS, default=SimConfig.link,
-                        help="link model of every run (default ideal: eq:com as the paper states it; "
-                             "docs/simulator.md)")
-    table1.add_argument("--latency", type=options.seconds, default=SimConfig.latency, metavar="S",
-                        help="with --link packets: a packet's time in flight [s]")
+    options.add_link_arguments(table1, "link model of every run (default ideal: eq:com as the paper states it; "
+                                       "docs/simulator.md)")
     options.add_sweep_arguments(table1, seeds=5, out="results/table1")
 
     sens = suites.add_parser("sensitivity", help="the paper's sensitivity study: velocity ratio or comm range")

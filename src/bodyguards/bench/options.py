@@ -84,6 +84,15 @@ def seconds(text: str) -> float:
     return value
 
 
+def add_link_arguments(parser: argparse.ArgumentParser, link_help: str) -> None:
+    """``--link`` (a link model, default ``SimConfig.link``) and ``--latency`` (default ``SimConfig.latency``)."""
+    from bodyguards.sim.config import LINK_MODELS, SimConfig
+
+    parser.add_argument("--link", choices=LINK_MODELS, default=SimConfig.link, help=link_help)
+    parser.add_argument("--latency", type=seconds, default=SimConfig.latency, metavar="S",
+                        help="with --link packets: a packet's time in flight [s]")
+
+
 def add_sweep_arguments(parser: argparse.ArgumentParser, seeds: int, out: str) -> None:
     """``--seeds --workers --scheduler --out``, as every sweep takes them."""
     positive = positive_int

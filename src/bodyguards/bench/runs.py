@@ -132,7 +132,8 @@ def run_task(world: str, method: str, robots: int, seed: int,
     config = None
     if end_on_violation or link:
         config = SimConfig(time_limit=mission.time_limit, end_on_violation=end_on_violation,
-                           link=str(link.get("link", "ideal")), latency=float(link.get("latency", 0.0)))
+                           link=str(link.get("link", SimConfig.link)),
+                           latency=float(link.get("latency", SimConfig.latency)))
     sim = build_simulation(mission, _strategy(method), seed=seed, robots=robots, config=config,
                            faults=fault_spec(mission.faults, faults) if faults else None)
     t0 = time.perf_counter()

@@ -21,6 +21,7 @@ from bodyguards.bench.paired import paired_difference
 from bodyguards.bench.runs import is_success, row_key, run_task, world_label
 from bodyguards.bench.runs_csv import RunsFile
 from bodyguards.bench.sweep import RunSpec, format_report, plural, sweep_command, sweep_status
+from bodyguards.sim.config import SimConfig
 
 DISPLAY_NAMES = {"bodyguards": "Ours", "tare": "TARE", "poi": "POI", "fsmp": "FSMP", "etc": "ETC",
                  "etc-literal": "ETC-literal", "ttc": "TTC", "nprz": "N-PRZ"}
@@ -59,13 +60,14 @@ def table1_task(world: str, method: str, robots: int, seed: int,
 
 
 def table1_specs(worlds: Sequence[str], methods: Sequence[str], robots: Sequence[int], seeds: int,
-                 link: str = "ideal", latency: float = 0.0) -> List[RunSpec]:
+                 link: str = SimConfig.link, latency: float = SimConfig.latency) -> List[RunSpec]:
     """Every run of the table: worlds x team sizes x methods x seeds ``0..seeds-1``.
 
     Runs on the ideal link carry no override (their keys are those of earlier ``runs.csv``
     files); any other link model is the run's ``link`` and ``latency`` overrides.
     """
-    overrides = {} if link == "ideal" and latency == 0.0 else {"link": link, "latency": float(latency)}
+    default = link == SimConfig.link and latency == SimConfig.latency
+    overrides = {} if default else {"link": link, "latency": float(latency)}
     return [RunSpec.make(w, m, r, s, overrides) for w in worlds for r in robots for m in methods
             for s in range(seeds)]
 

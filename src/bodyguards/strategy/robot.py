@@ -123,7 +123,7 @@ class BodyGuardsRobot:
         mem = robot.memory
         plan = robot.plan
         if plan.mode in ("return", "wait") and not contacted and plan.target not in _appointment_points(robot):
-            if courier(t, robot, self.params) is not None and plan.mode == "return":
+            if plan.mode == "return" and courier(t, robot, self.params) is not None:
                 # A peer beside it carries the same news to the operator: explore on instead.
                 mem["next_return_check"] = t + self.params.return_period
                 return self._explore(t, robot)
