@@ -60,3 +60,28 @@ def test_frontier_behind_a_known_risk_region_is_unreachable_for_the_operator():
 def test_weights_must_be_positive():
     with pytest.raises(ValueError, match="weights"):
         FrontierWeights(0.0, 1.0)
+
+
+# Most of a frontier cluster lies in a strip the robot cannot enter: it touches the rest of the
+# cluster only across a corner between two walls, which no path may cut (a strip seen through a gap).
+STRIP_ROWS = [
+    "############",
+    "#?????????##",
+    "#........###",
+    "#########.?#",
+    "#.........##",
+    "############",
+]
+
+
+def test_a_cluster_whose_representative_is_out_of_reach_is_costed_at_its_reachable_cell():
+    grid = ascii_grid(STRIP_ROWS)
+    robot = (2.5, 4.5)
+    (cluster,) = core.frontiers(grid)
+    assert math.isinf(core.distances_to(grid, robot, [cluster.representative_cell])[0])  # the strip's
+    (cost,) = next_frontier_costs(grid, robot, robot, (9.5, 4.5), risk_range=2.0, sample_step=1.0)
+    path = core.astar(grid, robot, cost.frontier.representative)
+    assert path.found and cost.robot_distance == pytest.approx(path.length)
+    assert cost.frontier.representative_cell in {tuple(c) for c in cluster.cells}
+    assert cost.frontier.representative_cell[1] >= 3  # not in the strip
+    assert math.isfinite(cost.cost)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -61,7 +61,10 @@ def next_frontier_costs(
     it would clear, so they may not cut the operator off from it.
 
     Costs come from three distance searches (robot, operator, goal) that stop once every
-    frontier's representative is settled, not one A* per frontier.
+    frontier's representative is settled, not one A* per frontier. A cluster whose
+    representative the robot cannot reach (a cell seen through a gap, say) while other cells
+    of it it can, is costed at, and represented by, its reachable cell nearest the robot:
+    otherwise the whole cluster would count as out of reach.
     ``nav_map``, when given, is the map the robot drives on (its frontiers and ``chi`` still
     come from ``robot_map``, e.g. a view where uncleared space is unknown).
     """
@@ -72,10 +75,36 @@ def next_frontier_costs(
                          min_cluster_size=min_cluster_size)
     reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
     # Only the representatives' distances count: searches that stop once they are settled.
-    robot_d = core.distances_to(nav_map if nav_map is not None else robot_map, robot_position, reps)
+    nav = nav_map if nav_map is not None else robot_map
+    robot_d = core.distances_to(nav, robot_position, reps)
+    if not np.isfinite(robot_d).all():
+        robot_d = robot_d.copy()  # the search's result is shared (cached) and read-only
+        fronts = _reachable_representatives(nav, robot_position, fronts, robot_d)
+        reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
     d_operator = core.distances_to(robot_map, operator_position, reps, blocked=safe.risk)
     g_goal = core.distances_to(safe.grid, goal, reps, core.Traversal.UNKNOWN_FREE)
     via = d_operator + g_goal
     cost = weights.w1 * robot_d + weights.w2 * via
     order = np.argsort(cost, kind="stable")
     return [FrontierCost(fronts[k], float(robot_d[k]), float(via[k]), float(cost[k])) for k in order]
+
+
+def _reachable_representatives(nav: core.GridMap, robot_position: core.Point, fronts: Sequence[core.Frontier],
+                               robot_d: np.ndarray) -> list[core.Frontier]:
+    """``fronts``, each cluster whose representative is out of reach (``robot_d`` inf)
+    represented instead by its cell nearest the robot along ``nav``; ``robot_d`` updated in place.
+
+    The search that found an unreachable representative already expanded all the robot can
+    reach, so the whole field costs about as much again.
+    """
+    field = core.distance_field(nav, robot_position)
+    out = list(fronts)
+    for k in np.flatnonzero(~np.isfinite(robot_d)):
+        cells = fronts[k].cells
+        d = field[cells[:, 1], cells[:, 0]]
+        j = int(np.argmin(d))
+        if np.isfinite(d[j]):
+            cell = (int(cells[j, 0]), int(cells[j, 1]))
+            out[k] = replace(fronts[k], representative=nav.center_of(cell), representative_cell=cell)
+            robot_d[k] = d[j]
+    return out
