@@ -67,7 +67,9 @@ def test_a_missions_maps_take_far_fewer_bytes_as_deltas():
     from bodyguards.world.mission import load_mission
 
     mission = load_mission(Path(__file__).resolve().parents[2] / "worlds" / "tiny_rooms.yaml")
-    totals = measure(build_simulation(mission, BodyGuardsStrategy(), seed=0, robots=2))
+    # A slow operator makes the mission long enough that most exchanges follow earlier ones
+    # (at its own speed tiny_rooms ends after about 50 exchanges, a third of them firsts).
+    totals = measure(build_simulation(mission, BodyGuardsStrategy(), seed=0, robots=2, operator_speed=0.2))
     assert totals["exchanges"] > 10
     assert totals["delta"] < totals["whole"] < totals["raw"]
     assert totals["delta"] < 0.75 * totals["whole"]  # office, 3 robots: 0.65 MB against 2.84 MB

@@ -16,6 +16,7 @@ from typing import List, Optional
 
 from bodyguards import core
 from bodyguards.agent.strategy_api import AgentView, Plan
+from bodyguards.strategy.drive_path import drive_path
 
 SEARCH = "search"  # ``memory["return_rule"]`` of a return that is a search
 SEEN_M = 1.0  # a place within this distance [m] of one already searched counts as searched
@@ -66,6 +67,6 @@ def search_plan(robot: AgentView) -> Optional[Plan]:
             if path.found:
                 mem["meeting_time"] = -math.inf  # no appointment: on arrival, give up at once
                 mem["return_rule"] = SEARCH
-                return Plan(path.waypoints, "return", place)
+                return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "return", place)
         searched[1].clear()
     return None

@@ -17,6 +17,7 @@ from typing import Callable, Collection, List, Optional, Sequence, Tuple
 import numpy as np
 
 from bodyguards import core
+from bodyguards.strategy.drive_path import drive_path
 
 
 def _ring(robots: int, gone: Collection[int], keep: Sequence[int]) -> List[int]:
@@ -149,6 +150,7 @@ def plan_ring_meeting(t: float, nav: core.GridMap, start_i: core.Point, start_j:
     if best is None:
         return None
     k = best.index
-    tail_i = to_fi.waypoints[1:] + tuple(pts[1:k + 1])
-    tail_j = to_fj.waypoints[1:] + tuple(reversed(pts[k:-1]))
+    # Each leg pulled straight on its own: f_i and p+ stay waypoints of the tail.
+    tail_i = drive_path(nav, start_i, to_fi.waypoints) + drive_path(nav, to_fi.waypoints[-1], pts[1:k + 1])
+    tail_j = drive_path(nav, start_j, to_fj.waypoints) + drive_path(nav, to_fj.waypoints[-1], pts[k:-1][::-1])
     return RingPlan(tuple(frontier_i), tuple(frontier_j), best, tail_i, tail_j)

@@ -21,6 +21,7 @@ from typing import Callable, FrozenSet, List, Optional, Tuple
 from bodyguards import core
 from bodyguards.agent.names import robot_index, robot_name
 from bodyguards.agent.strategy_api import AgentView, Plan
+from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.ring import is_predecessor, plan_ring_meeting, ring_neighbours
 
 Chooser = Callable[[AgentView, core.Point, List[core.Point]], Optional[core.Point]]
@@ -159,7 +160,7 @@ def next_appointment(robot: AgentView) -> Optional[Tuple[str, core.Point, float]
 
 def _lead(robot: AgentView, point: core.Point) -> Tuple[core.Point, ...]:
     path = core.astar(robot.knowledge.grid, robot.position, point)
-    return path.waypoints if path.found else ()
+    return drive_path(robot.knowledge.grid, robot.position, path.waypoints) if path.found else ()
 
 
 def keep_appointments(t: float, robot: AgentView, timeout: float, spare_time_explores: bool = True
@@ -193,7 +194,7 @@ def keep_appointments(t: float, robot: AgentView, timeout: float, spare_time_exp
     if not path.found:
         del robot.appointments[name]
         return None
-    return Plan(path.waypoints, "ring", point)
+    return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "ring", point)
 
 
 def can_make(robot: AgentView, t: float, via: core.Point) -> bool:

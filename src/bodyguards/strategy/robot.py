@@ -16,6 +16,7 @@ from bodyguards import core
 from bodyguards.agent.names import robot_index
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.courier import courier
+from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, plan_operator
@@ -304,7 +305,7 @@ class BodyGuardsRobot:
             goal = best.frontier.representative
         if not path.found:
             return Plan((), "idle")
-        return Plan(path.waypoints, "explore", goal)
+        return Plan(drive_path(nav, robot.position, path.waypoints), "explore", goal)
 
     def _maybe_return(self, t: float, robot: AgentView, explore: Plan, postpone: Optional[str] = None) -> Plan:
         """``explore``, or a return event (``eq:sub-problem``, ``eq:robot-plan``) when it pays.
@@ -350,7 +351,8 @@ class BodyGuardsRobot:
             if leg.found and self._keeps_appointment(robot, best.meeting_point, best.meeting_time, postpone):
                 mem["meeting_time"] = best.meeting_time
                 mem["return_rule"] = RETURN_BY_OPTIMISATION
-                return Plan(tuple(prefix) + leg.waypoints, "return", best.meeting_point)
+                return Plan(tuple(prefix) + drive_path(robot.knowledge.grid, start, leg.waypoints), "return",
+                            best.meeting_point)
         if (waiting and decision.news_moves and (best is None or decision.should_return)) or explore.mode == "idle":
             # The operator waits for news that moves it, and the optimisation found no way to
             # bring it (no feasible pair, or the leg to it or the next appointment fails).
@@ -363,7 +365,7 @@ class BodyGuardsRobot:
             if leg.found:
                 mem["meeting_time"] = t + leg.length / robot.params.robot_speed
                 mem["return_rule"] = RETURN_BY_NEWS if waiting and decision.news_moves else RETURN_WHEN_IDLE
-                return Plan(leg.waypoints, "return", target)
+                return Plan(drive_path(robot.knowledge.grid, robot.position, leg.waypoints), "return", target)
         return explore
 
     def _keeps_appointment(self, robot: AgentView, point: core.Point, when: float, postpone: Optional[str]) -> bool:

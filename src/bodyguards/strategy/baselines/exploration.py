@@ -20,6 +20,7 @@ from bodyguards import core
 from bodyguards.agent.names import robot_index
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.baselines.returns_policy import EventTriggeredRobot
+from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.holes import fill_unknown_holes
 
 REACHED = 0.5  # [m] a robot this close to its target has reached it
@@ -102,7 +103,7 @@ class ExplorationRobot(EventTriggeredRobot, abc.ABC):
         path = core.astar(robot.knowledge.grid, robot.position, goal)
         if not path.found:
             return Plan((), "idle")
-        return Plan(path.waypoints, "explore", goal)
+        return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "explore", goal)
 
     # ---- helpers for subclasses ------------------------------------------------------
     def _candidates(self, robot: AgentView, targets: core.GridMap, given_up: Sequence[core.Point]

@@ -27,6 +27,7 @@ from typing import Optional
 
 from bodyguards import core
 from bodyguards.agent.strategy_api import AgentView, Plan
+from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.operator import OperatorParams
 from bodyguards.strategy.returns import ReturnParams
@@ -78,7 +79,7 @@ def return_to_temporary_goal(t: float, robot: AgentView, rule: str) -> Optional[
         return None
     robot.memory["meeting_time"] = t + leg.length / robot.params.robot_speed
     robot.memory["return_rule"] = rule
-    return Plan(leg.waypoints, "return", target)
+    return Plan(drive_path(grid, robot.position, leg.waypoints), "return", target)
 
 
 class EventTriggeredRobot(BodyGuardsRobot):
