@@ -350,13 +350,10 @@ def test_baseline_escorts_the_operator_to_the_goal(tmp_path, method, world):
 
 
 def test_nprz_operator_enters_a_risk_region_and_the_run_is_a_failure(tmp_path):
-    # Adversaries detected only within 3 m (the other reading of the paper's sensing): the
-    # robot sees the corridor's adversary too late for an operator that ignores potential zones.
-    text = (WORLDS / "tiny_corridor.yaml").read_text()
-    text = text.replace("world: tiny_corridor.world", f"world: {WORLDS / 'tiny_corridor.world'}")
-    mission = tmp_path / "short_detection.yaml"
-    mission.write_text(text + "detection_range: 3.0\n")
-    cli.main(["run", str(mission), "--method", "nprz", "--out", str(tmp_path)])
+    # bench safety's mission 104 (2 robots): an operator that ignores potential zones walks
+    # into an adversary's sight before a robot has seen it (1.1 m from it at the closest).
+    cli.main(["run", "generated:104", "--seed", "104", "--method", "nprz", "--time-limit", "400",
+              "--out", str(tmp_path)])
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["risk_entries"] >= 1 and summary["safety_violations"] >= 1
     assert not summary["success"]

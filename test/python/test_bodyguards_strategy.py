@@ -223,3 +223,32 @@ def test_of_two_robots_in_contact_only_the_lower_index_carries_the_news_back():
     assert courier(11.0, view, params) is None  # a higher index never holds the lower one back
     _, view = _courier_view("robot_1", "robot_0", "return", {"robot_0"})
     assert courier(11.0, view, RobotParams(one_courier=False)) is None  # each decides alone
+
+
+# A hall: an opening above the operator's end (west), the way on to the goal at the east end.
+HALL_WITH_OPENING = [
+    "####?????###########",
+    "#..................?",
+    "#..................?",
+    "#..................?",
+    "####################",
+]
+
+
+@pytest.mark.parametrize("waiting, free_waiting_only, expected_x", [
+    (False, True, 9.25),   # it walks: eq:next-frontier alone, the way on to the goal
+    (False, False, 1.75),  # the rule as it was: the zone at its feet first, whatever it does
+    (True, True, 1.75),    # it waits at its temporary goal: free it
+])
+def test_a_robot_clears_at_the_operators_feet_only_while_the_operator_waits(waiting, free_waiting_only, expected_x):
+    from bodyguards.strategy.robot import BodyGuardsRobot
+
+    world = ascii_grid(HALL_WITH_OPENING, resolution=0.5)
+    knowledge = Knowledge.unknown_like(world)
+    knowledge.observe(world, world.data >= 0, 0.0, world.data >= 0)
+    at = (1.25, 1.25)
+    plan = Plan((), "wait", at) if waiting else Plan((at, (2.25, 1.25)), "move", (2.25, 1.25))
+    params = MissionParams(goal=(9.75, 1.25), operator_speed=0.5, detection_range=3.0)
+    robot = AgentView("robot_0", 0, (7.75, 1.25), knowledge, params, operator_news=OperatorNews(10.0, at, plan))
+    explore = BodyGuardsRobot(RobotParams(free_waiting_only=free_waiting_only))._explore(10.0, robot)
+    assert explore.mode == "explore" and explore.target[0] == pytest.approx(expected_x)

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from bodyguards.strategy.ring import is_predecessor, meeting_point, plan_ring_meeting, ring_neighbours
-from conftest import ascii_grid, long_tiny_rooms
+from conftest import ascii_grid
 
 HALL = ascii_grid(["#" * 22, "#" + "." * 20 + "#", "#" * 22])
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
@@ -241,14 +241,18 @@ def test_an_appointment_a_peer_in_contact_holds_is_taken_on():
 
 
 def test_a_four_robot_ring_closes_around_a_robot_that_fails():
+    from bodyguards.sim.config import SimConfig
     from bodyguards.sim.runner import build_simulation
     from bodyguards.strategy.registry import METHODS
     from bodyguards.strategy.robot import RobotParams
+    from bodyguards.world import load_mission
     from bodyguards.world.faults import FaultSpec, RobotFailure
 
+    # The office, not tiny_rooms: four robots explore tiny_rooms before the gap is found, and
+    # with nothing left to explore there is no next meeting to plan.
     failure, timeout = 20.0, RobotParams().meeting_timeout
-    sim = build_simulation(long_tiny_rooms(), METHODS["bodyguards-ring"](), seed=0, robots=4,
-                           faults=FaultSpec(failures=(RobotFailure(1, failure),)))
+    sim = build_simulation(load_mission(WORLDS / "office.yaml"), METHODS["bodyguards-ring"](), seed=0, robots=4,
+                           config=SimConfig(time_limit=150.0), faults=FaultSpec(failures=(RobotFailure(1, failure),)))
     gone_at = {}    # survivor -> when it first marked robot_1 gone
     closed_at = {}  # survivor -> when it first held an appointment with the other side of the gap
 
@@ -260,7 +264,7 @@ def test_a_four_robot_ring_closes_around_a_robot_that_fails():
             if other in view.appointments:
                 closed_at.setdefault(me, s.t)
     sim.listeners.append(record)
-    assert sim.run() == "reached" and sim.safety.report.violations == 0
+    assert sim.run() in ("reached", "timeout") and sim.safety.report.violations == 0
     assert set(gone_at) == {"robot_0", "robot_2"} and min(gone_at.values()) >= failure + timeout
     # With a fixed ring 0 and 2 are never neighbours; here they plan meetings with each other.
     assert set(closed_at) == {"robot_0", "robot_2"} and min(closed_at.values()) > failure

@@ -252,7 +252,11 @@ class BodyGuardsRobot:
         def given_up_on(point: core.Point) -> bool:
             return any(math.dist(point, q) <= given_up_radius for q in avoid)
 
-        blocker, blocker_spot = self._blocker(robot, targets, costs, operator_position, avoid, given_up_radius)
+        # The operator-freeing rules: while it walks, eq:next-frontier already serves it, and
+        # clearing at its feet would keep the robot beside it instead of ahead.
+        freeing = not p.free_waiting_only or estimate is None or estimate[2] <= t
+        blocker, blocker_spot = (self._blocker(robot, targets, costs, operator_position, avoid, given_up_radius)
+                                 if freeing else (None, None))
 
         best = None
         best_cost = math.inf
@@ -265,7 +269,7 @@ class BodyGuardsRobot:
             near = nearest_frontier_cell(targets, c.frontier, operator_position)
             # Next to the operator the robot heads for the frontier's nearest cell, unless it
             # has given up on that one; then for the representative, like any other frontier.
-            close = math.dist(near, operator_position) <= self.operator_params.risk_range + 1.0 \
+            close = freeing and math.dist(near, operator_position) <= self.operator_params.risk_range + 1.0 \
                 and not given_up_on(near)
             if given_up_on(rep) and not close:
                 # The representative stays unseen from where the robot got to (a shadow behind a

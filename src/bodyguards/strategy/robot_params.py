@@ -29,6 +29,10 @@ class RobotParams:
             tailing plan leaves is explored (``eq:update_frontier``).
         clear_blockers: a frontier whose potential risk zone first cuts the operator's best
             route to the goal costs only the robot's travel (:func:`operator_blocker`).
+        free_waiting_only: in exploration, the rules that free the operator (the zone at its
+            feet, then ``clear_blockers``) apply only while the robot estimates it waiting at
+            its temporary goal; a walking operator is served by ``eq:next-frontier`` alone.
+            False: whenever the operator's zone or route calls for them.
         one_courier: of robots in contact, only the lowest-index one on its way to the operator
             brings it their (merged) news; the others explore on (:mod:`~bodyguards.strategy.courier`).
         courier_heard: a peer's return counts only if its plan was heard this recently [s].
@@ -48,5 +52,6 @@ class RobotParams:
     ring_horizon: float = 60.0
     late_allowance: float = 15.0
     clear_blockers: bool = True
+    free_waiting_only: bool = True
     one_courier: bool = True
     courier_heard: float = 3.0
