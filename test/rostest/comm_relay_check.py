@@ -202,7 +202,9 @@ class RelayTest(RelayHarness):
         for reason in ("too_large", "future", "nan"):
             self.assertEqual(counts.get(f"rejected {reason}"), "1", f"{reason}: {counts}")
         self.assertEqual(counts.get("rejected from robot_0"), "nan 1, too_large 1, future 1")  # by sender
-        after = self.totals(lambda c: c.malformed >= before.malformed + 3)
+        # Totals come on their own topic: wait until they show packet 9 as well (under load the
+        # latest ones may still be from before its delivery).
+        after = self.totals(lambda c: c.malformed >= before.malformed + 3 and c.delivered >= before.delivered + 1)
         self.assertEqual((after.malformed - before.malformed, after.delivered - before.delivered), (3, 1))
 
 
