@@ -12,6 +12,7 @@ import rospy
 import rostest
 from bodyguards.msg import FailedRobots, LinkState
 from comm_relay_check import RelayHarness
+from platform_rostest import wait_until
 
 PACKETS = 12
 
@@ -22,6 +23,14 @@ class RelayFaultsTest(RelayHarness):
         for seq in range(1, PACKETS + 1):
             got, _ = self.send_and_wait(seq, wait=15.0)
             self.assertIsNotNone(got, f"packet {seq} never got through on a link that held")
+
+        def connected():
+            with self.lock:
+                return sum(1 for d in self.deliveries if d.connected)
+
+        # The delivery records come on their own topic, and under load the last may follow the
+        # packet it records.
+        wait_until(lambda: connected() >= PACKETS, 5.0)
         with self.lock:
             lost = [d for d in self.deliveries if d.reason.startswith("lost")]
             through = [d for d in self.deliveries if d.connected]
