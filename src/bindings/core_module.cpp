@@ -77,10 +77,11 @@ PYBIND11_MODULE(_core, m) {
      "List of (cell_indices, centroid_x, centroid_y, rep_x, rep_y) per cluster [cells].");
 
   m.def("distance_field", [](const PyGrid& g, int sx, int sy, Traversal t, double max_distance,
-                             const py::object& blocked) {
+                             const py::object& blocked, double unknown_cost) {
     PathConfig cfg;
     cfg.traversal = t;
     cfg.max_distance = max_distance;
+    cfg.unknown_cost = unknown_cost;
     const MaskView b = maskArg(g, blocked, "blocked");
     std::vector<double> d;
     {
@@ -90,13 +91,14 @@ PYBIND11_MODULE(_core, m) {
     return adopt(std::move(d), {g.view.height(), g.view.width()}, py::dtype::of<double>());
   }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("traversal") = Traversal::KnownFree,
      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
-     py::arg("blocked") = py::none());
+     py::arg("blocked") = py::none(), py::arg("unknown_cost") = 1.0);
 
   m.def("distances_to", [](const PyGrid& g, int sx, int sy, const py::handle& targets_obj, Traversal t,
-                           double max_distance, const py::object& blocked) {
+                           double max_distance, const py::object& blocked, double unknown_cost) {
     PathConfig cfg;
     cfg.traversal = t;
     cfg.max_distance = max_distance;
+    cfg.unknown_cost = unknown_cost;
     const MaskView b = maskArg(g, blocked, "blocked");
     const std::vector<Cell> targets = cellsArg(targets_obj, "targets");
     std::vector<double> d;
@@ -109,7 +111,7 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("grid"), py::arg("x"), py::arg("y"), py::arg("targets"),
      py::arg("traversal") = Traversal::KnownFree,
      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
-     py::arg("blocked") = py::none(),
+     py::arg("blocked") = py::none(), py::arg("unknown_cost") = 1.0,
      "distance_field at (N, 2) [x, y] target cells only, bit for bit, stopping once all are settled.");
 
   m.def("astar", [](const PyGrid& g, int sx, int sy, int gx, int gy, Traversal t,

@@ -95,13 +95,18 @@ def distance_field(
     traversal: Traversal = Traversal.KNOWN_FREE,
     blocked: np.ndarray | None = None,
     max_distance: float = math.inf,
+    unknown_cost: float = 1.0,
 ) -> np.ndarray:
-    """Geodesic distance [m] from world point ``source`` to every cell (inf if unreachable)."""
+    """Geodesic distance [m] from world point ``source`` to every cell (inf if unreachable).
+
+    With ``UNKNOWN_FREE``, a step into an unknown cell costs ``unknown_cost`` (>= 1) times
+    its length: 1 is the paper's unknown-as-free ``g``.
+    """
     sx, sy = grid.cell_of(source, "source")
     blocked = checked_mask(grid, blocked, "blocked")
-    key = (grid_key(grid), sx, sy, traversal.value, float(max_distance), array_key(blocked))
+    key = (grid_key(grid), sx, sy, traversal.value, float(max_distance), array_key(blocked), float(unknown_cost))
     return _DISTANCE_FIELD.get(key, lambda: _core.distance_field(
-        grid._grid, sx, sy, traversal.value, float(max_distance), blocked))
+        grid._grid, sx, sy, traversal.value, float(max_distance), blocked, float(unknown_cost)))
 
 
 def distances_to(
@@ -111,6 +116,7 @@ def distances_to(
     traversal: Traversal = Traversal.KNOWN_FREE,
     blocked: np.ndarray | None = None,
     max_distance: float = math.inf,
+    unknown_cost: float = 1.0,
 ) -> np.ndarray:
     """:func:`distance_field` at ``targets`` only, ``(N, 2)`` ``[x, y]`` cells: ``(N,)`` [m].
 
@@ -120,9 +126,10 @@ def distances_to(
     sx, sy = grid.cell_of(source, "source")
     blocked = checked_mask(grid, blocked, "blocked")
     targets = np.ascontiguousarray(targets, dtype=np.int32).reshape(-1, 2)
-    key = (grid_key(grid), sx, sy, array_key(targets), traversal.value, float(max_distance), array_key(blocked))
+    key = (grid_key(grid), sx, sy, array_key(targets), traversal.value, float(max_distance), array_key(blocked),
+           float(unknown_cost))
     return _DISTANCES_TO.get(key, lambda: _core.distances_to(
-        grid._grid, sx, sy, targets, traversal.value, float(max_distance), blocked))
+        grid._grid, sx, sy, targets, traversal.value, float(max_distance), blocked, float(unknown_cost)))
 
 
 def astar(

@@ -87,6 +87,7 @@ struct Scratch {
   Buffer<OpenEntry> open[kReducedCosts];
   std::vector<Entry> straight;
   std::vector<Entry> diagonal;
+  std::vector<std::vector<Entry>> weighted;  // the unknown-cell steps of runWeightedDijkstra()
   std::vector<int> parent;
   std::vector<std::uint8_t> closed;
 };
@@ -97,6 +98,9 @@ thread_local Scratch scratch;
 void PathConfig::validate() const {
   if (!(max_distance > 0.0)) {
     throw CoreError("max_distance: must be > 0 [m] (inf for no limit)");
+  }
+  if (!(unknown_cost >= 1.0 && std::isfinite(unknown_cost))) {
+    throw CoreError("unknown_cost: must be a finite number >= 1");
   }
 }
 
@@ -152,6 +156,65 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
   }
 }
 
+/// runDijkstra() with a step into an unknown cell (passability 2) costing
+/// PathConfig::unknown_cost times its length: four step costs, one FIFO each, and the
+/// smallest front is the global minimum, as with two.
+template <bool kSettle>
+void runWeightedDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
+                         const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double k = config.unknown_cost;
+  const double cost[4] = {grid.resolution(), grid.resolution() * kSqrt2, grid.resolution() * k,
+                          grid.resolution() * kSqrt2 * k};
+  const std::uint8_t* pass = pad.data();
+  const int w = pad.width();
+  Scratch& sc = scratch;
+  std::vector<double>& dist = sc.dist;
+  dist.assign(pad.size(), inf);
+  if (sc.weighted.size() < 2) sc.weighted.resize(2);
+  Fifo queues[4] = {Fifo(sc.straight, pad.size()), Fifo(sc.diagonal, pad.size()),
+                    Fifo(sc.weighted[0], pad.size()), Fifo(sc.weighted[1], pad.size())};
+  const int s = static_cast<int>(pad.padded(source.x, source.y));
+  dist[s] = 0.0;
+  queues[0].push(0.0, s);
+  const double max_d = config.max_distance;
+  for (;;) {
+    Fifo* q = nullptr;
+    for (Fifo& candidate : queues) {
+      if (!candidate.empty() && (q == nullptr || candidate.front().d < q->front().d)) q = &candidate;
+    }
+    if (q == nullptr) return;
+    const Entry e = q->front();
+    q->pop();
+    if (e.d > dist[e.i]) continue;  // stale
+    if constexpr (kSettle) {
+      if (settle[e.i]) {
+        settle[e.i] = 0;
+        if (--remaining == 0) return;
+      }
+    }
+    forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
+      const int kind = ((dx != 0 && dy != 0) ? 1 : 0) + (pass[n] == 2 ? 2 : 0);
+      const double nd = e.d + cost[kind];
+      if (nd < dist[n] && nd <= max_d) {
+        dist[n] = nd;
+        queues[kind].push(nd, n);
+      }
+    });
+  }
+}
+
+/// The Dijkstra of @p config: two step costs when unknown cells cost as much as free ones.
+template <bool kSettle>
+void dijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
+              const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
+  if (config.unknown_cost == 1.0 || config.traversal != Traversal::UnknownFree) {
+    runDijkstra<kSettle>(grid, pad, source, config, settle, remaining);
+  } else {
+    runWeightedDijkstra<kSettle>(grid, pad, source, config, settle, remaining);
+  }
+}
+
 }  // namespace
 
 std::vector<double> distanceField(const GridView& grid, Cell source, const PathConfig& config,
@@ -159,7 +222,7 @@ std::vector<double> distanceField(const GridView& grid, Cell source, const PathC
   config.validate();
   grid.requireInside(source, "source");
   const detail::PaddedPassability pad(grid, config.traversal, blocked);
-  runDijkstra<false>(grid, pad, source, config, nullptr, 0);
+  dijkstra<false>(grid, pad, source, config, nullptr, 0);
   const std::vector<double>& dist = scratch.dist;
   std::vector<double> out(grid.size());
   for (int y = 0; y < grid.height(); ++y) {
@@ -184,7 +247,7 @@ std::vector<double> distancesTo(const GridView& grid, Cell source, const std::ve
   }
   std::vector<double> out(targets.size(), std::numeric_limits<double>::infinity());
   if (remaining == 0) return out;
-  runDijkstra<true>(grid, pad, source, config, settle.data(), remaining);
+  dijkstra<true>(grid, pad, source, config, settle.data(), remaining);
   const std::vector<double>& dist = scratch.dist;
   for (std::size_t k = 0; k < targets.size(); ++k) out[k] = dist[pad.padded(targets[k].x, targets[k].y)];
   return out;
@@ -212,6 +275,7 @@ GridPath astar(const GridView& grid, Cell start, Cell goal, const PathConfig& co
   config.validate();
   grid.requireInside(start, "start");
   grid.requireInside(goal, "goal");
+  if (config.unknown_cost != 1.0) throw CoreError("unknown_cost: astar() takes only 1");
   GridPath result;
   if (start == goal) {
     result.cells.push_back(start);

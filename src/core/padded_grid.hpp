@@ -25,7 +25,8 @@ class PaddedPassability {
       for (int x = 0; x < grid.width(); ++x) {
         const std::int8_t v = row[x];
         const bool ok = v < 0 ? unknown_ok : v < occ;
-        out[x] = (ok && (b == nullptr || b[x] == 0)) ? 1 : 0;
+        // 2 marks a passable unknown cell, for steps weighed by PathConfig::unknown_cost.
+        out[x] = (ok && (b == nullptr || b[x] == 0)) ? (v < 0 ? 2 : 1) : 0;
       }
     }
   }

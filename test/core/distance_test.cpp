@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <queue>
+#include <string>
+#include <vector>
 
 #include "ascii_grid.hpp"
 #include "bodyguards/core/distance.hpp"
@@ -171,4 +174,107 @@ TEST(DistancesTo, HonoursBlockedCellsAndMaxDistance) {
   EXPECT_EQ(distancesTo(g.view(), {0, 0}, {{2, 0}, {3, 0}}, cfg), (std::vector<double>{2.0, kInf}));
   EXPECT_TRUE(distancesTo(g.view(), {0, 0}, {}).empty());
   EXPECT_THROW(distancesTo(g.view(), {0, 0}, {{6, 0}}), CoreError);
+}
+
+TEST(UnknownCost, StepsIntoUnknownCellsCostKTimesTheirLength) {
+  const AsciiGrid g({
+      "..??..",
+  });
+  const GridView v = g.view();
+  PathConfig cfg;
+  cfg.traversal = Traversal::UnknownFree;
+  cfg.unknown_cost = 3.0;
+  const auto d = distanceField(v, {0, 0}, cfg);
+  EXPECT_DOUBLE_EQ(d[v.index(1, 0)], 1.0);
+  EXPECT_DOUBLE_EQ(d[v.index(2, 0)], 4.0);  // the step into an unknown cell costs 3
+  EXPECT_DOUBLE_EQ(d[v.index(3, 0)], 7.0);
+  EXPECT_DOUBLE_EQ(d[v.index(5, 0)], 9.0);  // steps into free cells cost 1 again
+}
+
+TEST(UnknownCost, PrefersTheLongerWayThroughKnownSpaceWhenUnknownCostsMore) {
+  // From (0,0) to (4,0): straight through the unknown is 4 steps; round through the known
+  // row below, 2 straight and 2 diagonal ones.
+  const AsciiGrid g({
+      ".???.",
+      ".....",
+  });
+  const GridView v = g.view();
+  PathConfig cfg;
+  cfg.traversal = Traversal::UnknownFree;
+  EXPECT_DOUBLE_EQ(distanceField(v, {0, 0}, cfg)[v.index(4, 0)], 4.0);
+  cfg.unknown_cost = 2.0;
+  EXPECT_DOUBLE_EQ(distanceField(v, {0, 0}, cfg)[v.index(4, 0)], 2.0 + 2.0 * kSqrt2);
+  EXPECT_DOUBLE_EQ(distanceField(v, {0, 0}, cfg)[v.index(2, 0)], 4.0);  // two steps into the unknown
+}
+
+TEST(UnknownCost, MatchesAPlainDijkstraOnRandomGrids) {
+  // A reference Dijkstra with a priority queue over the same moves and costs.
+  std::uint32_t seed = 7;
+  auto next = [&seed] { seed = seed * 1664525u + 1013904223u; return seed >> 8; };
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 17, h = 13;
+    std::vector<std::string> rows(h, std::string(w, '.'));
+    for (auto& row : rows)
+      for (char& c : row) {
+        const auto r = next() % 10;
+        c = r < 4 ? '?' : (r < 5 ? '#' : '.');
+      }
+    const AsciiGrid g(rows, 0.3);
+    const GridView v = g.view();
+    PathConfig cfg;
+    cfg.traversal = Traversal::UnknownFree;
+    cfg.unknown_cost = 1.0 + (trial % 4) * 0.7;
+    const Cell source{static_cast<int>(next() % w), static_cast<int>(next() % h)};
+    const auto d = distanceField(v, source, cfg);
+    std::vector<double> ref(v.size(), kInf);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    ref[v.index(source)] = 0.0;
+    open.push({0.0, static_cast<int>(v.index(source))});
+    auto ok = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < w && y < h && passable(v, v.index(x, y), cfg.traversal, {});
+    };
+    while (!open.empty()) {
+      const auto [dist, i] = open.top();
+      open.pop();
+      if (dist > ref[i]) continue;
+      const int x = i % w, y = i / w;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) {
+          if ((dx == 0 && dy == 0) || !ok(x + dx, y + dy)) continue;
+          if (dx != 0 && dy != 0 && !(ok(x + dx, y) && ok(x, y + dy))) continue;
+          const int n = static_cast<int>(v.index(x + dx, y + dy));
+          const double step = 0.3 * ((dx != 0 && dy != 0) ? kSqrt2 : 1.0) * (v.data()[n] < 0 ? cfg.unknown_cost : 1.0);
+          if (dist + step < ref[n]) {
+            ref[n] = dist + step;
+            open.push({ref[n], n});
+          }
+        }
+    }
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (std::isinf(ref[k])) {
+        EXPECT_EQ(d[k], kInf) << "trial " << trial << " cell " << k;
+      } else {
+        EXPECT_NEAR(d[k], ref[k], 1e-9) << "trial " << trial << " cell " << k;
+      }
+    }
+    const std::vector<Cell> targets{{0, 0}, {w - 1, h - 1}, source};
+    const auto some = distancesTo(v, source, targets, cfg);
+    for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_EQ(some[k], d[v.index(targets[k])]);
+  }
+}
+
+TEST(UnknownCost, IsCheckedAndLeftToTheFieldsAlone) {
+  const AsciiGrid g({"..?.."});
+  PathConfig cfg;
+  cfg.traversal = Traversal::UnknownFree;
+  cfg.unknown_cost = 0.5;
+  EXPECT_THROW(distanceField(g.view(), {0, 0}, cfg), CoreError);
+  cfg.unknown_cost = kInf;
+  EXPECT_THROW(distanceField(g.view(), {0, 0}, cfg), CoreError);
+  cfg.unknown_cost = 2.0;
+  EXPECT_THROW(astar(g.view(), {0, 0}, {4, 0}, cfg), CoreError);
+  PathConfig known;  // known-free searches never enter unknown cells: the cost changes nothing
+  known.unknown_cost = 2.0;
+  EXPECT_DOUBLE_EQ(distanceField(g.view(), {3, 0}, known)[g.view().index(4, 0)], 1.0);
 }

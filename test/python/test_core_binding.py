@@ -56,6 +56,8 @@ def test_bad_occupied_threshold_is_named():
         (lambda g: core.simplify_path(g, np.array([[0, 0], [9, 9]])), r"cells\[1\]"),
         (lambda g: core.simplify_path(g, np.array([0.5, 1.5])), "cells"),
         (lambda g: core.scan(g, (0.5, 0.5), [0.0], 0.0), "max_range"),
+        (lambda g: core.distance_field(g, (0.5, 0.5), core.Traversal.UNKNOWN_FREE, unknown_cost=0.5), "unknown_cost"),
+        (lambda g: core.distances_to(g, (0.5, 0.5), np.array([[1, 1]]), unknown_cost=math.inf), "unknown_cost"),
     ],
 )
 def test_bad_arguments_raise_value_error_naming_them(call, name):

@@ -24,6 +24,10 @@ struct PathConfig {
   Traversal traversal = Traversal::KnownFree;
   /// @brief The distance field stops expanding beyond this distance [m], > 0.
   double max_distance = std::numeric_limits<double>::infinity();
+  /// @brief A step into an unknown cell costs this many times its length, >= 1 (1: the
+  /// paper's unknown-as-free g). Only distanceField() and distancesTo() weigh steps; astar()
+  /// requires 1.
+  double unknown_cost = 1.0;
   void validate() const;
 };
 
