@@ -350,9 +350,9 @@ def test_baseline_escorts_the_operator_to_the_goal(tmp_path, method, world):
 
 
 def test_nprz_operator_enters_a_risk_region_and_the_run_is_a_failure(tmp_path):
-    # bench safety's mission 104 (2 robots): an operator that ignores potential zones walks
-    # into an adversary's sight before a robot has seen it (1.1 m from it at the closest).
-    cli.main(["run", "generated:104", "--seed", "104", "--method", "nprz", "--time-limit", "400",
+    # bench safety's mission 123 (1 robot): an operator that ignores potential zones walks
+    # into an adversary's sight before a robot has seen it (2.3 m from it at the closest).
+    cli.main(["run", "generated:123", "--seed", "123", "--method", "nprz", "--time-limit", "400",
               "--out", str(tmp_path)])
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["risk_entries"] >= 1 and summary["safety_violations"] >= 1

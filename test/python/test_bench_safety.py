@@ -105,11 +105,11 @@ def test_bad_generated_mission_and_unknown_method_are_one_line_errors(tmp_path, 
 
 
 def test_bench_ends_a_mission_at_its_first_violation_the_same_as_the_full_run():
-    """nprz walks generated mission 104 into a risk region; without the bench's rule it runs on."""
+    """nprz walks generated mission 123 into a risk region; without the bench's rule it runs on."""
     from bodyguards.sim.config import SimConfig
     from bodyguards.strategy.registry import METHODS
 
-    seed = 104
+    seed = 123
     full = build_simulation(generated_mission(seed), METHODS["nprz"](), seed=seed, config=SimConfig(time_limit=400))
     first = []
     full.listeners.append(lambda sim: first or not sim.safety.report.violations or first.append(sim.t))

@@ -57,7 +57,8 @@ def test_operator_waits_when_nothing_safe_is_left():
     assert plan.path == ()
 
 
-@pytest.mark.parametrize("field", ["risk_range", "sample_step", "min_cluster_size", "hole_area", "tie_margin"])
+@pytest.mark.parametrize("field", ["risk_range", "sample_step", "min_cluster_size", "hole_area", "tie_margin",
+                                   "unknown_cost"])
 def test_bad_parameters_are_named(field):
     with pytest.raises(ValueError, match=field):
         OperatorParams(**{field: -1})
@@ -111,3 +112,20 @@ def test_pick_frontier_takes_the_farthest_within_the_margin_and_argmin_without_o
     assert pick_frontier(near, np.array([8.0, 8.2, 9.5]), 0.0) == 0  # the paper's argmin
     assert pick_frontier(near, np.array([9.0, 8.0, 8.1]), 0.5) == 1
     assert pick_frontier(near, np.array([8.0, 9.0, np.inf]), 0.5) == 0
+
+
+@pytest.mark.parametrize(("unknown_cost", "target"), [(1.0, (1.5, 2.5)), (2.0, (9.5, 1.5))])
+def test_unknown_space_that_costs_more_sends_the_operator_round_through_known_space(unknown_cost, target):
+    """E12: straight on through nine unknown cells (unknown-as-free: 9 + 2 m), or round the
+    known corridor to two unknown cells before the goal (11 + 2 m; with each unknown step
+    counted twice, 11 + 4 = 15 m against 2 + 18 m)."""
+    hall = ascii_grid([
+        "############",
+        "#..........#",
+        "#.########?#",
+        "#.?????????#",
+        "############",
+    ])
+    params = OperatorParams(min_cluster_size=1, potential_zones=False, tie_margin=0.0, unknown_cost=unknown_cost)
+    plan = plan_operator((1.5, 3.5), hall, [], (10.5, 3.5), params)
+    assert plan.target == target

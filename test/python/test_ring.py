@@ -269,3 +269,50 @@ def test_a_four_robot_ring_closes_around_a_robot_that_fails():
     # With a fixed ring 0 and 2 are never neighbours; here they plan meetings with each other.
     assert set(closed_at) == {"robot_0", "robot_2"} and min(closed_at.values()) > failure
 
+
+
+def _tailing_robot(operator_plan):
+    """robot_0 on its tailing plan to a meeting at x=8.5 (t=100) in a room whose east part is unknown."""
+    from bodyguards.agent.knowledge import Knowledge
+    from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
+
+    room = ascii_grid(["#" * 22] + ["#" + "." * 11 + "?" * 9 + "#"] * 3 + ["#" * 22])
+    params = MissionParams(goal=(20.5, 2.5), robot_speed=1.0, detection_range=3.0, robots=2)
+    knowledge = Knowledge.unknown_like(room)
+    knowledge.grid.data[:] = room.data
+    knowledge.cleared[:] = room.data >= 0
+    robot = AgentView("robot_0", 0, (5.5, 2.5), knowledge, params, appointments={"robot_1": ((8.5, 2.5), 100.0)})
+    robot.operator_news = OperatorNews(0.0, (2.5, 2.5), operator_plan)
+    robot.plan = Plan(((6.5, 2.5), (7.5, 2.5), (8.5, 2.5)), "ring", (8.5, 2.5))
+    robot.memory["ring_frontier"] = (8.5, 2.5)
+    return robot
+
+
+@pytest.mark.parametrize("operator_first", [True, False])
+def test_appointments_wait_while_the_operator_waits_at_its_temporary_goal(operator_first):
+    """E13: with the operator standing at its temporary goal the robot explores for it; a walking
+    operator leaves the robot on its tailing plan."""
+    from bodyguards.agent.strategy_api import Plan
+    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
+
+    planner = BodyGuardsRobot(RobotParams(ring=True, ring_operator_first=operator_first, ring_update_frontier=False))
+    waiting = planner.plan(10.0, _tailing_robot(Plan()))
+    assert waiting.mode == ("explore" if operator_first else "ring")
+    walking = planner.plan(1.0, _tailing_robot(Plan(((2.5, 2.5), (11.5, 2.5)), "move", (11.5, 2.5))))
+    assert walking.mode == "ring"
+
+
+@pytest.mark.parametrize("update", [True, False])
+def test_a_better_frontier_replaces_the_tails_while_the_appointment_still_holds(update):
+    """eq:update_frontier during the tail: the room's frontier (x=11.5) instead of the planned
+    one, since going there (6 s) and on to the meeting (3 s) keeps the appointment at t=100."""
+    from bodyguards.agent.strategy_api import Plan
+    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
+
+    planner = BodyGuardsRobot(RobotParams(ring=True, ring_update_frontier=update))
+    robot = _tailing_robot(Plan(((2.5, 2.5), (11.5, 2.5)), "move", (11.5, 2.5)))
+    plan = planner.plan(1.0, robot)
+    assert plan.mode == ("explore" if update else "ring")
+    late = _tailing_robot(Plan(((2.5, 2.5), (11.5, 2.5)), "move", (11.5, 2.5)))
+    late.appointments["robot_1"] = ((8.5, 2.5), 5.0)  # no time for the detour: the tail holds
+    assert planner.plan(1.0, late).mode == "ring"

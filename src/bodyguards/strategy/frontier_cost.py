@@ -50,6 +50,7 @@ def next_frontier_costs(
     sample_step: float = 0.4,
     min_cluster_size: int = 1,
     nav_map: core.GridMap | None = None,
+    unknown_cost: float = 1.0,
 ) -> list[FrontierCost]:
     """Costs of every frontier of the robot's map, cheapest first.
 
@@ -67,6 +68,7 @@ def next_frontier_costs(
     otherwise the whole cluster would count as out of reach.
     ``nav_map``, when given, is the map the robot drives on (its frontiers and ``chi`` still
     come from ``robot_map``, e.g. a view where uncleared space is unknown).
+    ``unknown_cost`` weighs ``g``'s steps into unknown cells (``OperatorParams.unknown_cost``).
     """
     fronts = core.frontiers(robot_map, min_cluster_size=min_cluster_size)
     if not fronts:
@@ -82,7 +84,7 @@ def next_frontier_costs(
         fronts = _reachable_representatives(nav, robot_position, fronts, robot_d)
         reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
     d_operator = core.distances_to(robot_map, operator_position, reps, blocked=safe.risk)
-    g_goal = core.distances_to(safe.grid, goal, reps, core.Traversal.UNKNOWN_FREE)
+    g_goal = core.distances_to(safe.grid, goal, reps, core.Traversal.UNKNOWN_FREE, unknown_cost=unknown_cost)
     via = d_operator + g_goal
     cost = weights.w1 * robot_d + weights.w2 * via
     order = np.argsort(cost, kind="stable")

@@ -32,6 +32,8 @@ class OperatorParams:
             regions are unsafe (the N-PRZ baseline).
         tie_margin: frontiers whose ``chi`` is within this of the best are equally good, and
             the operator heads for the farthest of them (:func:`pick_frontier`) [m], >= 0.
+        unknown_cost: in ``g`` of ``def:via-distance``, a step into an unknown cell costs this
+            many times its length, >= 1; 1 is the paper's unknown-as-free (E12).
     """
 
     risk_range: float = 3.0
@@ -41,6 +43,7 @@ class OperatorParams:
     simplify: bool = True
     potential_zones: bool = True
     tie_margin: float = 1.0
+    unknown_cost: float = 2.0
 
     def __post_init__(self) -> None:
         for name in ("risk_range", "sample_step"):
@@ -52,6 +55,8 @@ class OperatorParams:
             raise ValueError(f"hole_area: must be >= 0, got {self.hole_area}")
         if not (math.isfinite(self.tie_margin) and self.tie_margin >= 0):
             raise ValueError(f"tie_margin: must be a finite number >= 0 [m], got {self.tie_margin}")
+        if not (math.isfinite(self.unknown_cost) and self.unknown_cost >= 1):
+            raise ValueError(f"unknown_cost: must be a finite number >= 1, got {self.unknown_cost}")
 
 
 @dataclass(frozen=True)
@@ -113,7 +118,7 @@ def pick_frontier(near: np.ndarray, chi: np.ndarray, tie_margin: float) -> int:
 
 
 def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, min_cluster_size: int,
-                  tie_margin: float) -> Tuple[Optional[core.Frontier], float]:
+                  tie_margin: float, unknown_cost: float) -> Tuple[Optional[core.Frontier], float]:
     """The frontier to head for by ``chi(p, f, p_G)`` on ``safe`` (:func:`pick_frontier`) and its value [m].
 
     ``d`` and ``g`` are wanted at the frontiers' representatives only: searches that stop once
@@ -124,7 +129,7 @@ def via_estimates(safe: core.GridMap, position: core.Point, goal: core.Point, mi
         return None, math.inf
     reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
     near = core.distances_to(safe, position, reps)
-    chi = near + core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
+    chi = near + core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE, unknown_cost=unknown_cost)
     if not np.isfinite(chi).any():
         return None, math.inf
     k = pick_frontier(near, chi, tie_margin)
@@ -152,7 +157,8 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
         if math.isfinite(direct):
             target, estimate, to_goal = goal, direct, True
     if target is None:
-        best, estimate = via_estimates(safe, position, goal, params.min_cluster_size, params.tie_margin)
+        best, estimate = via_estimates(safe, position, goal, params.min_cluster_size, params.tie_margin,
+                                       params.unknown_cost)
         if best is None or not math.isfinite(estimate):
             return OperatorPlan((), position, math.inf, False)
         target = best.representative

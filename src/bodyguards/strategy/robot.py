@@ -156,7 +156,21 @@ class BodyGuardsRobot:
                 mem["next_return_check"] = -math.inf
                 return self._maybe_return(t, robot, tail, postpone=peer)
             return tail
+        p = self.params
+        if p.ring_operator_first and robot.operator_news is not None and estimate_operator(robot, t)[2] <= t:
+            # E13: the operator waits at its temporary goal for news or a cleared zone: serve it
+            # as without a ring; appointments wait (a peer gives up after meeting_timeout).
+            return self._maybe_return(t, robot, self._explore(t, robot))
         frontier = mem.get("ring_frontier")
+        if p.ring_update_frontier and plan.mode == "ring" and plan.waypoints and frontier is not None \
+                and plan.target in _appointment_points(robot):
+            # eq:update_frontier during the tail: a better frontier than the planned one is
+            # taken as soon as going there still makes the appointment.
+            explore = self._explore(t, robot)
+            if explore.target is not None and math.dist(explore.target, frontier) > p.switch_margin \
+                    and can_make(robot, t, explore.target):
+                mem["ring_frontier"] = None
+                return self._maybe_return(t, robot, explore)
         if plan.mode == "ring" and plan.waypoints and frontier is not None and _passed(plan, frontier):
             mem["ring_frontier"] = None  # eq:update_frontier: its frontier is behind; use the slack
         elif plan.mode == "ring" and plan.waypoints and plan.target in _appointment_points(robot):
@@ -189,7 +203,8 @@ class BodyGuardsRobot:
                                                   robot.params.goal, op.risk_range)
             costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
                                         robot.knowledge.adversary_list(), p.weights, op.risk_range, op.sample_step,
-                                        op.min_cluster_size, nav_map=robot.knowledge.grid)
+                                        op.min_cluster_size, nav_map=robot.knowledge.grid,
+                                        unknown_cost=op.unknown_cost)
             if any(math.isfinite(c.robot_distance) for c in costs):
                 break
         return targets, costs

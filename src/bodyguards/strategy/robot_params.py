@@ -27,6 +27,11 @@ class RobotParams:
             default for now: as tuned, waiting for appointments slows missions down.
         ring_horizon: a ring meeting is planned at least this far ahead [s]; the time the
             tailing plan leaves is explored (``eq:update_frontier``).
+        ring_update_frontier: ``eq:update_frontier`` also while a tailing plan still heads for its
+            frontier: the best frontier now replaces it when going there still makes the
+            appointment. False: only once the planned frontier is passed.
+        ring_operator_first: while the robot estimates the operator waiting at its temporary
+            goal, it explores and returns as without a ring, and its appointments wait (E13).
         clear_blockers: a frontier whose potential risk zone first cuts the operator's best
             route to the goal costs only the robot's travel (:func:`operator_blocker`).
         free_waiting_only: in exploration, the rules that free the operator (the zone at its
@@ -50,6 +55,8 @@ class RobotParams:
     peer_plan_timeout: float = 60.0
     ring: bool = False
     ring_horizon: float = 60.0
+    ring_update_frontier: bool = True
+    ring_operator_first: bool = True
     late_allowance: float = 15.0
     clear_blockers: bool = True
     free_waiting_only: bool = True

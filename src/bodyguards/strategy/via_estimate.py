@@ -101,7 +101,8 @@ def via_estimate(view: core.GridMap, adversaries: Sequence[core.Adversary], goal
     reps = np.array([f.representative_cell for f in fronts], dtype=np.intp).reshape(-1, 2)
     rows, cols = reps[:, 1], reps[:, 0]
     if fronts:
-        goal_via = core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE)
+        goal_via = core.distances_to(safe, goal, reps, core.Traversal.UNKNOWN_FREE,
+                                     unknown_cost=params.unknown_cost)
     else:
         goal_via = np.empty(0, dtype=np.float64)
     goal_free = bool(safe.known_free()[gy, gx])
