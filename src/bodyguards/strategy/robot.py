@@ -281,9 +281,9 @@ class BodyGuardsRobot:
             if not math.isfinite(c.robot_distance):
                 continue
             rep = c.frontier.representative
-            near = nearest_frontier_cell(targets, c.frontier, operator_position)
             # Next to the operator the robot heads for the frontier's nearest cell, unless it
             # has given up on that one; then for the representative, like any other frontier.
+            near = nearest_frontier_cell(targets, c.frontier, operator_position) if freeing else None
             close = freeing and math.dist(near, operator_position) <= self.operator_params.risk_range + 1.0 \
                 and not given_up_on(near)
             if given_up_on(rep) and not close:
@@ -307,9 +307,9 @@ class BodyGuardsRobot:
                 pinned[id(c)] = blocker_spot
             if any(math.dist(rep, q) <= p.peer_radius for q in peers):
                 cost += p.peer_penalty
-            if current.target is not None and math.dist(nearest_frontier_cell(targets, c.frontier, current.target),
-                                                        current.target) <= 1.5:
-                current_cost = min(current_cost, cost)
+            if current.target is not None and cost < current_cost \
+                    and math.dist(nearest_frontier_cell(targets, c.frontier, current.target), current.target) <= 1.5:
+                current_cost = cost  # the current frontier's cluster (its cheapest, if several)
             if cost < best_cost:
                 best, best_cost = c, cost
         if best is None:
