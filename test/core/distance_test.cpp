@@ -274,7 +274,21 @@ TEST(UnknownCost, IsCheckedAndLeftToTheFieldsAlone) {
   EXPECT_THROW(distanceField(g.view(), {0, 0}, cfg), CoreError);
   cfg.unknown_cost = 2.0;
   EXPECT_THROW(astar(g.view(), {0, 0}, {4, 0}, cfg), CoreError);
-  PathConfig known;  // known-free searches never enter unknown cells: the cost changes nothing
-  known.unknown_cost = 2.0;
-  EXPECT_DOUBLE_EQ(distanceField(g.view(), {3, 0}, known)[g.view().index(4, 0)], 1.0);
+}
+
+TEST(UnknownCost, HonoursBlockedCellsAndMaxDistance) {
+  const AsciiGrid g({"..??.."});
+  const GridView v = g.view();
+  PathConfig cfg;
+  cfg.traversal = Traversal::UnknownFree;
+  cfg.unknown_cost = 2.0;
+  cfg.max_distance = 5.0;  // 1 + 2 + 2 = 5 reaches (3,0); (4,0) at 6 is beyond
+  const auto d = distanceField(v, {0, 0}, cfg);
+  EXPECT_DOUBLE_EQ(d[v.index(3, 0)], 5.0);
+  EXPECT_EQ(d[v.index(4, 0)], kInf);
+  Mask blocked(6, 0);
+  blocked[2] = 1;  // the first unknown cell
+  cfg.max_distance = kInf;
+  EXPECT_EQ(distancesTo(v, {0, 0}, {{1, 0}, {5, 0}}, cfg, MaskView{blocked.data()}),
+            (std::vector<double>{1.0, kInf}));
 }

@@ -316,3 +316,20 @@ def test_a_better_frontier_replaces_the_tails_while_the_appointment_still_holds(
     late = _tailing_robot(Plan(((2.5, 2.5), (11.5, 2.5)), "move", (11.5, 2.5)))
     late.appointments["robot_1"] = ((8.5, 2.5), 5.0)  # no time for the detour: the tail holds
     assert planner.plan(1.0, late).mode == "ring"
+
+
+def test_an_appointment_past_its_timeout_is_dropped_while_the_robot_serves_a_waiting_operator():
+    """E13 skips the appointments' own planning; expired ones must still go, or they would hold
+    back the robot's returns (``_keeps_appointment``) for good."""
+    from bodyguards.agent.strategy_api import Plan
+    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
+    from bodyguards.strategy.ring_robot import ring_gone
+
+    params = RobotParams(ring=True)
+    robot = _tailing_robot(Plan())
+    robot.appointments["robot_1"] = ((8.5, 2.5), 10.0)
+    planner = BodyGuardsRobot(params)
+    assert planner.plan(10.0 + params.meeting_timeout - 1.0, robot).mode == "explore"
+    assert "robot_1" in robot.appointments  # within the peer's patience: it still holds
+    planner.plan(10.0 + params.meeting_timeout + 1.0, robot)
+    assert robot.appointments == {} and ring_gone(robot) == {1}

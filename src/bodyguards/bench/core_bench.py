@@ -13,6 +13,7 @@ import numpy as np
 from bodyguards import core, memo
 from bodyguards.bench.synthetic import SyntheticScene, office_scene
 from bodyguards.strategy.frontier_cost import next_frontier_costs
+from bodyguards.strategy.operator import OperatorParams
 
 GRIDS: tuple[tuple[int, int], ...] = ((250, 250), (325, 285), (500, 500))
 """(width, height) [cells]: the paper's office (50 m x 50 m) and cave (65 m x 57 m) at 0.2 m, and 4x."""
@@ -56,7 +57,8 @@ def _bodyguards_ops(scene: SyntheticScene) -> dict[str, Callable[[], object]]:
         "risk_zones": lambda: core.potential_risk_zones(known, LOS_RADIUS),
         "update_safe": lambda: core.update_safe(known, zones, risk),
         "planning_cycle": lambda: next_frontier_costs(
-            known, scene.far, scene.start, scene.goal, adversaries, risk_range=LOS_RADIUS
+            known, scene.far, scene.start, scene.goal, adversaries, risk_range=LOS_RADIUS,
+            unknown_cost=OperatorParams().unknown_cost,
         ),
     }
 

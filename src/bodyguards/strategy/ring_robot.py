@@ -163,6 +163,14 @@ def _lead(robot: AgentView, point: core.Point) -> Tuple[core.Point, ...]:
     return drive_path(robot.knowledge.grid, robot.position, path.waypoints) if path.found else ()
 
 
+def drop_expired(t: float, robot: AgentView, timeout: float) -> None:
+    """Drops appointments more than ``timeout`` [s] past their time and marks their peers gone."""
+    for name, (_, when) in list(robot.appointments.items()):
+        if t > when + timeout:
+            del robot.appointments[name]  # the neighbour did not come: give up on it
+            robot.memory.setdefault(GONE, {})[name] = t
+
+
 def keep_appointments(t: float, robot: AgentView, timeout: float, spare_time_explores: bool = True
                       ) -> Optional[Plan]:
     """The plan towards the earliest appointment when it is time to go, or waiting there.
@@ -177,10 +185,7 @@ def keep_appointments(t: float, robot: AgentView, timeout: float, spare_time_exp
         spare_time_explores: with time to spare before the appointment, return None so that
             the robot explores meanwhile (``eq:update_frontier``); False to go (or wait) anyway.
     """
-    for name, (_, when) in list(robot.appointments.items()):
-        if t > when + timeout:
-            del robot.appointments[name]  # the neighbour did not come: give up on it
-            robot.memory.setdefault(GONE, {})[name] = t
+    drop_expired(t, robot, timeout)
     if not robot.appointments:
         return None
     name, (point, when) = min(robot.appointments.items(), key=lambda kv: kv[1][1])

@@ -28,6 +28,7 @@ from bodyguards.strategy.ring_robot import (
     adopt_offered,
     adopt_postponed,
     can_make,
+    drop_expired,
     keep_appointments,
     next_appointment,
     ring_gone,
@@ -159,13 +160,16 @@ class BodyGuardsRobot:
         p = self.params
         if p.ring_operator_first and robot.operator_news is not None and estimate_operator(robot, t)[2] <= t:
             # E13: the operator waits at its temporary goal for news or a cleared zone: serve it
-            # as without a ring; appointments wait (a peer gives up after meeting_timeout).
+            # as without a ring; appointments wait (a peer gives up after meeting_timeout), and
+            # those already past it no longer hold a return back.
+            drop_expired(t, robot, p.meeting_timeout)
             return self._maybe_return(t, robot, self._explore(t, robot))
         frontier = mem.get("ring_frontier")
         if p.ring_update_frontier and plan.mode == "ring" and plan.waypoints and frontier is not None \
                 and plan.target in _appointment_points(robot):
-            # eq:update_frontier during the tail: a better frontier than the planned one is
-            # taken as soon as going there still makes the appointment.
+            # eq:update_frontier during the tail: the best frontier now (eq:next-frontier), if
+            # it is another than the planned one, is taken as soon as going there still makes
+            # the appointment. It is not checked against the partner's frontier.
             explore = self._explore(t, robot)
             if explore.target is not None and math.dist(explore.target, frontier) > p.switch_margin \
                     and can_make(robot, t, explore.target):

@@ -28,10 +28,12 @@ class RobotParams:
         ring_horizon: a ring meeting is planned at least this far ahead [s]; the time the
             tailing plan leaves is explored (``eq:update_frontier``).
         ring_update_frontier: ``eq:update_frontier`` also while a tailing plan still heads for its
-            frontier: the best frontier now replaces it when going there still makes the
+            frontier: the best frontier now (``eq:next-frontier``), when farther than
+            ``switch_margin`` [m] from the planned one, replaces it if going there still makes the
             appointment. False: only once the planned frontier is passed.
         ring_operator_first: while the robot estimates the operator waiting at its temporary
-            goal, it explores and returns as without a ring, and its appointments wait (E13).
+            goal, it explores and returns as without a ring (a return must still keep or be
+            within ``late_allowance`` of the next appointment), and its appointments wait (E13).
         clear_blockers: a frontier whose potential risk zone first cuts the operator's best
             route to the goal costs only the robot's travel (:func:`operator_blocker`).
         free_waiting_only: in exploration, the rules that free the operator (the zone at its

@@ -30,7 +30,9 @@ def operator_blocker(view: core.GridMap, adversaries: Sequence[core.Adversary], 
 
     The route is the shortest way from the operator to the goal on ``view`` (the robot's map,
     which the operator holds after a return) with unknown space and potential risk zones
-    counted free and known risk regions blocked: the path of ``chi`` were no zone in the way.
+    counted free and known risk regions blocked: the path of ``chi`` were no zone in the way,
+    except that unknown cells cost as much as free ones here (A* takes no
+    ``OperatorParams.unknown_cost``), so with a weight above 1 the operator may prefer another.
     Walking it from the operator, the operator's safe map (``eq:map-update``) ends where the
     route enters a potential risk zone: that of the frontier where the route goes on into
     unknown space, or that of a frontier beside the route. That first zone cell is returned:
