@@ -322,8 +322,8 @@ def test_an_appointment_past_its_timeout_is_dropped_while_the_robot_serves_a_wai
     """E13 skips the appointments' own planning; expired ones must still go, or they would hold
     back the robot's returns (``_keeps_appointment``) for good."""
     from bodyguards.agent.strategy_api import Plan
-    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
     from bodyguards.strategy.ring_robot import ring_gone
+    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
 
     params = RobotParams(ring=True)
     robot = _tailing_robot(Plan())
