@@ -41,3 +41,24 @@ def test_each_place_is_searched_in_turn_and_then_all_again():
     assert view.memory["return_rule"] == SEARCH
     view.operator_news = OperatorNews(20.0, (4.5, 2.5), Plan((), "wait"))  # newer news: a new search
     assert search_plan(view).target == (4.5, 2.5)
+
+
+def test_a_robot_that_never_heard_the_operator_goes_back_to_its_start_once_nothing_is_left():
+    """Over a lossy radio every first exchange can be lost before the robots drive off (the ROS
+    graph's sim_mission_faults once: the operator waited at the start for 700 s)."""
+    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
+
+    hall = ascii_grid(["#" * 22, "#" + "." * 20 + "#", "#" * 22])
+    knowledge = Knowledge.unknown_like(hall)
+    knowledge.grid.data[:] = hall.data
+    knowledge.cleared[:] = True
+    robot = AgentView("robot_0", 0, (2.5, 1.5), knowledge, MissionParams(goal=(20.5, 1.5), robot_speed=1.0))
+    planner = BodyGuardsRobot(RobotParams())
+    assert planner.plan(0.0, robot).mode == "idle"  # nothing to explore, already at the start
+    robot.position = (15.5, 1.5)
+    back = planner.plan(5.0, robot)
+    assert back.mode == "return" and back.target == (2.5, 1.5)
+    assert robot.memory["return_rule"] == SEARCH
+    robot.operator_news = OperatorNews(5.0, (2.5, 1.5), Plan())
+    robot.plan = Plan()
+    assert planner.plan(6.0, robot).mode != "return" or robot.memory["return_rule"] != SEARCH

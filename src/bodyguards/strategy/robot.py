@@ -21,7 +21,7 @@ from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, plan_operator
 from bodyguards.strategy.operator_estimate import estimate_operator
-from bodyguards.strategy.operator_search import search_plan
+from bodyguards.strategy.operator_search import SEARCH, search_plan
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import (
@@ -123,6 +123,7 @@ class BodyGuardsRobot:
         """The robot's next plan at time ``t``."""
         contacted = self._note_contact(robot)
         mem = robot.memory
+        mem.setdefault("start", robot.position)
         plan = robot.plan
         if plan.mode in ("return", "wait") and not contacted and plan.target not in _appointment_points(robot):
             if plan.mode == "return" and courier(t, robot, self.params) is not None:
@@ -339,6 +340,8 @@ class BodyGuardsRobot:
         """
         mem = robot.memory
         news = robot.operator_news
+        if news is None and explore.mode == "idle":
+            return self._back_to_start(robot) or explore
         if news is None or "operator_view" not in mem:
             return explore
         if robot.knowledge.version == mem.get("shared_version"):
@@ -390,6 +393,25 @@ class BodyGuardsRobot:
                 mem["return_rule"] = RETURN_BY_NEWS if waiting and decision.news_moves else RETURN_WHEN_IDLE
                 return Plan(drive_path(robot.knowledge.grid, robot.position, leg.waypoints), "return", target)
         return explore
+
+    @staticmethod
+    def _back_to_start(robot: AgentView) -> Optional[Plan]:
+        """A robot that never heard the operator and has nothing left to explore goes back to
+        where it started, beside the operator's start, where an operator without news waits.
+
+        Over a lossy radio the first exchanges can all be lost before the robot drives off
+        (the ROS graph: the relay's clock not started yet, 30 % loss); without news the robot
+        would never come back, and the operator would wait at the start for good.
+        """
+        start = robot.memory.get("start")
+        if start is None or math.dist(start, robot.position) < 1.0:
+            return None
+        path = core.astar(robot.knowledge.grid, robot.position, start)
+        if not path.found:
+            return None
+        robot.memory["meeting_time"] = -math.inf  # no appointment: on arrival, give up at once
+        robot.memory["return_rule"] = SEARCH
+        return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "return", start)
 
     def _keeps_appointment(self, robot: AgentView, point: core.Point, when: float, postpone: Optional[str]) -> bool:
         """True when, after seeing the operator at ``point`` at ``when``, the next appointment holds.
