@@ -140,23 +140,23 @@ def test_successor_takes_on_the_meeting_time_its_predecessor_postponed():
 
 
 def test_a_return_keeps_the_next_appointment_or_the_predecessor_postpones_it():
-    from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams
+    from bodyguards.strategy.ring_robot import keeps_appointment
+    from bodyguards.strategy.robot import RobotParams
 
-    planner = BodyGuardsRobot(RobotParams(ring=True))
+    late = RobotParams().late_allowance
     robot = _view((10.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
     # Meeting the operator at x=4.5 at t=10 leaves 8 m back: there by t=18, before 30.
-    assert planner._keeps_appointment(robot, (4.5, 1.5), 10.0, postpone=None)
+    assert keeps_appointment(robot, (4.5, 1.5), 10.0, None, late)
     # At t=45 it would be back only at t=53, later than the peer waits: not without postponing ...
-    late = RobotParams().late_allowance
     assert 30.0 + late < 53.0
-    assert not planner._keeps_appointment(robot, (4.5, 1.5), 45.0, postpone=None)
+    assert not keeps_appointment(robot, (4.5, 1.5), 45.0, None, late)
     assert robot.appointments["robot_1"] == ((12.5, 1.5), 30.0)
     # ... which moves the meeting to when the robot can be there (eq:return-event).
-    assert planner._keeps_appointment(robot, (4.5, 1.5), 45.0, postpone="robot_1")
+    assert keeps_appointment(robot, (4.5, 1.5), 45.0, "robot_1", late)
     assert robot.appointments["robot_1"] == ((12.5, 1.5), pytest.approx(53.0))
     # Back at t=33, within what the peer waits: the return goes ahead, the robot a little late.
     robot = _view((10.5, 1.5), {"robot_1": ((12.5, 1.5), 30.0)})
-    assert planner._keeps_appointment(robot, (4.5, 1.5), 25.0, postpone=None)
+    assert keeps_appointment(robot, (4.5, 1.5), 25.0, None, late)
     assert robot.appointments["robot_1"] == ((12.5, 1.5), pytest.approx(33.0))
 
 
@@ -320,7 +320,7 @@ def test_a_better_frontier_replaces_the_tails_while_the_appointment_still_holds(
 
 def test_an_appointment_past_its_timeout_is_dropped_while_the_robot_serves_a_waiting_operator():
     """E13 skips the appointments' own planning; expired ones must still go, or they would hold
-    back the robot's returns (``_keeps_appointment``) for good."""
+    back the robot's returns (``ring_robot.keeps_appointment``) for good."""
     from bodyguards.agent.strategy_api import Plan
     from bodyguards.strategy.ring_robot import ring_gone
     from bodyguards.strategy.robot import BodyGuardsRobot, RobotParams

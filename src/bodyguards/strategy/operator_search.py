@@ -70,3 +70,23 @@ def search_plan(robot: AgentView) -> Optional[Plan]:
                 return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "return", place)
         searched[1].clear()
     return None
+
+
+def back_to_start(robot: AgentView) -> Optional[Plan]:
+    """A robot that never heard the operator and has nothing left to explore goes back to
+    where it started (``memory["start"]``), beside the operator's start, where an operator
+    without news waits; None when it is there or cannot get there.
+
+    Over a lossy radio the first exchanges can all be lost before the robot drives off
+    (the ROS graph: the relay's clock not started yet, 30 % loss); without news the robot
+    would never come back, and the operator would wait at the start for good.
+    """
+    start = robot.memory.get("start")
+    if start is None or math.dist(start, robot.position) < 1.0:
+        return None
+    path = core.astar(robot.knowledge.grid, robot.position, start)
+    if not path.found:
+        return None
+    robot.memory["meeting_time"] = -math.inf  # no appointment: on arrival, give up at once
+    robot.memory["return_rule"] = SEARCH
+    return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "return", start)

@@ -208,3 +208,28 @@ def can_make(robot: AgentView, t: float, via: core.Point) -> bool:
         return True
     point, when = min(robot.appointments.values(), key=lambda v: v[1])
     return t + _leg_time(robot, robot.position, via) + _leg_time(robot, via, point) <= when
+
+
+def keeps_appointment(robot: AgentView, point: core.Point, when: float, postpone: Optional[str],
+                      late_allowance: float) -> bool:
+    """True when, after seeing the operator at ``point`` at ``when``, the next appointment holds.
+
+    A return that makes the robot late by at most ``late_allowance`` [s] moves the appointment
+    to when it can be there (its peer waits ``meeting_timeout``). With ``postpone`` naming the
+    peer of the next appointment, a later return moves it too (``eq:return-event``'s updated
+    meeting time).
+    """
+    upcoming = next_appointment(robot)
+    if upcoming is None:
+        return True
+    peer, meeting, meeting_time = upcoming
+    back = core.astar(robot.knowledge.grid, point, meeting)
+    if not back.found:
+        return False
+    ready = when + back.length / robot.params.robot_speed
+    if ready <= meeting_time:
+        return True
+    if peer != postpone and ready > meeting_time + late_allowance:
+        return False
+    robot.appointments[peer] = (meeting, ready)  # late, but within the peer's patience, or postponed
+    return True

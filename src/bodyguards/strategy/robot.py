@@ -21,7 +21,7 @@ from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, plan_operator
 from bodyguards.strategy.operator_estimate import estimate_operator
-from bodyguards.strategy.operator_search import SEARCH, search_plan
+from bodyguards.strategy.operator_search import back_to_start, search_plan
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import (
@@ -30,7 +30,7 @@ from bodyguards.strategy.ring_robot import (
     can_make,
     drop_expired,
     keep_appointments,
-    next_appointment,
+    keeps_appointment,
     ring_gone,
     ring_meeting,
 )
@@ -341,7 +341,7 @@ class BodyGuardsRobot:
         mem = robot.memory
         news = robot.operator_news
         if news is None and explore.mode == "idle":
-            return self._back_to_start(robot) or explore
+            return back_to_start(robot) or explore
         if news is None or "operator_view" not in mem:
             return explore
         if robot.knowledge.version == mem.get("shared_version"):
@@ -374,7 +374,8 @@ class BodyGuardsRobot:
             prefix = list(explore.waypoints[: best.robot_index])
             start = prefix[-1] if prefix else robot.position
             leg = core.astar(robot.knowledge.grid, start, best.meeting_point)
-            if leg.found and self._keeps_appointment(robot, best.meeting_point, best.meeting_time, postpone):
+            if leg.found and keeps_appointment(robot, best.meeting_point, best.meeting_time, postpone,
+                                                      self.params.late_allowance):
                 mem["meeting_time"] = best.meeting_time
                 mem["return_rule"] = RETURN_BY_OPTIMISATION
                 return Plan(tuple(prefix) + drive_path(robot.knowledge.grid, start, leg.waypoints), "return",
@@ -393,46 +394,3 @@ class BodyGuardsRobot:
                 mem["return_rule"] = RETURN_BY_NEWS if waiting and decision.news_moves else RETURN_WHEN_IDLE
                 return Plan(drive_path(robot.knowledge.grid, robot.position, leg.waypoints), "return", target)
         return explore
-
-    @staticmethod
-    def _back_to_start(robot: AgentView) -> Optional[Plan]:
-        """A robot that never heard the operator and has nothing left to explore goes back to
-        where it started, beside the operator's start, where an operator without news waits.
-
-        Over a lossy radio the first exchanges can all be lost before the robot drives off
-        (the ROS graph: the relay's clock not started yet, 30 % loss); without news the robot
-        would never come back, and the operator would wait at the start for good.
-        """
-        start = robot.memory.get("start")
-        if start is None or math.dist(start, robot.position) < 1.0:
-            return None
-        path = core.astar(robot.knowledge.grid, robot.position, start)
-        if not path.found:
-            return None
-        robot.memory["meeting_time"] = -math.inf  # no appointment: on arrival, give up at once
-        robot.memory["return_rule"] = SEARCH
-        return Plan(drive_path(robot.knowledge.grid, robot.position, path.waypoints), "return", start)
-
-    def _keeps_appointment(self, robot: AgentView, point: core.Point, when: float, postpone: Optional[str]) -> bool:
-        """True when, after seeing the operator at ``point`` at ``when``, the next appointment holds.
-
-        With ``postpone`` naming the peer of the next appointment, a late return moves that
-        appointment to when the robot can be there (``eq:return-event``'s updated meeting time).
-        """
-        upcoming = next_appointment(robot)
-        if upcoming is None:
-            return True
-        peer, meeting, meeting_time = upcoming
-        back = core.astar(robot.knowledge.grid, point, meeting)
-        if not back.found:
-            return False
-        ready = when + back.length / robot.params.robot_speed
-        if ready <= meeting_time:
-            return True
-        if peer != postpone:
-            if ready > meeting_time + self.params.late_allowance:
-                return False
-            robot.appointments[peer] = (meeting, ready)  # late, but within the peer's patience
-            return True
-        robot.appointments[peer] = (meeting, ready)
-        return True
