@@ -275,6 +275,31 @@ def segment_passable(
     )
 
 
+def grow_tree(
+    grid: GridMap,
+    root: Point,
+    samples: np.ndarray,
+    max_nodes: int,
+    step: float,
+    traversal: Traversal = Traversal.KNOWN_FREE,
+    blocked: np.ndarray | None = None,
+) -> np.ndarray:
+    """An RRT's extension step over ``(N, 2)`` ``samples`` [m], in order, from ``root`` [m].
+
+    Each sample is steered to at most ``step`` [m] from its nearest node (the first of equally
+    near ones) and kept when that edge is :func:`segment_passable`; a sample within half a cell
+    of its nearest node is skipped; growth stops at ``max_nodes`` nodes besides the root.
+
+    Returns:
+        ``(M, 2)`` kept nodes [m] in the order they were added, without the root, ``M <= max_nodes``.
+    """
+    samples = np.asarray(samples, dtype=np.float64)
+    if samples.size == 0:
+        samples = samples.reshape(0, 2)
+    return _core.grow_tree(grid._grid, float(root[0]), float(root[1]), samples, int(max_nodes), float(step),
+                           traversal.value, checked_mask(grid, blocked, "blocked"))
+
+
 def reveal(grid: GridMap, position: Point, sensor_range: float) -> np.ndarray:
     """Cells a 360-degree sensor at ``position`` sees within ``sensor_range`` [m].
 

@@ -53,19 +53,25 @@ class Buffer {
 
 /// A FIFO over a reused buffer sized for the worst case: the head just advances.
 /// Each directed move relaxes at most once (only a cell's final pop relaxes), so one kind
-/// of step pushes at most 4 entries per cell.
+/// of step pushes at most 4 entries per cell. An entry at infinity always follows the last
+/// one, so the front of an empty FIFO is infinitely far and needs no emptiness check.
 class Fifo {
  public:
+  Fifo() = default;
   Fifo(std::vector<Entry>& buffer, std::size_t cells) {
-    if (buffer.size() < 4 * cells + 1) buffer.resize(4 * cells + 1);
+    if (buffer.size() < 4 * cells + 2) buffer.resize(4 * cells + 2);
     items_ = buffer.data();
+    items_[0] = kEnd;
   }
-  bool empty() const { return head_ == tail_; }
   const Entry& front() const { return items_[head_]; }
   void pop() { ++head_; }
-  void push(double d, int i) { items_[tail_++] = Entry{d, i}; }
+  void push(double d, int i) {
+    items_[tail_++] = Entry{d, i};
+    items_[tail_] = kEnd;
+  }
 
  private:
+  static constexpr Entry kEnd{std::numeric_limits<double>::infinity(), -1};
   Entry* items_ = nullptr;
   std::size_t head_ = 0;
   std::size_t tail_ = 0;
@@ -85,9 +91,7 @@ constexpr int kReducedCosts = 6;
 struct Scratch {
   std::vector<double> dist;
   Buffer<OpenEntry> open[kReducedCosts];
-  std::vector<Entry> straight;
-  std::vector<Entry> diagonal;
-  std::vector<std::vector<Entry>> weighted;  // the unknown-cell steps of runWeightedDijkstra()
+  std::vector<Entry> steps[4];  // runDijkstra()'s FIFOs, one per kind of step
   std::vector<int> parent;
   std::vector<std::uint8_t> closed;
 };
@@ -108,37 +112,39 @@ namespace {
 
 /// The Dijkstra of distanceField() over the padded grid, into scratch.dist; with kSettle, it
 /// stops once @p remaining of the padded cells marked 1 in @p settle have been settled (a
-/// template, so that the whole field pays no check in its inner loop).
-template <bool kSettle>
+/// template, so that the whole field pays no check in its inner loop). With kWeighted, a
+/// step into an unknown cell (passability 2) costs PathConfig::unknown_cost times its length.
+///
+/// Entries pushed through one kind of step (straight or diagonal, into a free or a weighted
+/// cell) arrive in non-decreasing order, so each kind's FIFO stays sorted and the smallest
+/// front is the global minimum: exact Dijkstra in O(n). Ties go to the lower kind.
+template <bool kSettle, bool kWeighted>
 void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
                  const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
+  constexpr int kKinds = kWeighted ? 4 : 2;
   const double inf = std::numeric_limits<double>::infinity();
-  const double straight = grid.resolution();
-  const double diagonal = grid.resolution() * kSqrt2;
+  const double k = kWeighted ? config.unknown_cost : 1.0;
+  const double res = grid.resolution();
+  const double cost[4] = {res, res * kSqrt2, res * k, res * kSqrt2 * k};
   const std::uint8_t* pass = pad.data();
   const int w = pad.width();
   Scratch& sc = scratch;  // one thread-local lookup, not one per access
   std::vector<double>& dist = sc.dist;
   dist.assign(pad.size(), inf);
-  // Entries pushed through one kind of step arrive in non-decreasing order, so each
-  // FIFO stays sorted and the smaller front is the global minimum: exact Dijkstra in O(n).
-  Fifo straight_q(sc.straight, pad.size());
-  Fifo diagonal_q(sc.diagonal, pad.size());
+  Fifo queues[kKinds];
+  for (int q = 0; q < kKinds; ++q) queues[q] = Fifo(sc.steps[q], pad.size());
   const int s = static_cast<int>(pad.padded(source.x, source.y));
   dist[s] = 0.0;
-  straight_q.push(0.0, s);
+  queues[0].push(0.0, s);
   const double max_d = config.max_distance;
-  while (!straight_q.empty() || !diagonal_q.empty()) {
-    Fifo* q;
-    if (diagonal_q.empty()) {
-      q = &straight_q;
-    } else if (straight_q.empty()) {
-      q = &diagonal_q;
-    } else {
-      q = straight_q.front().d <= diagonal_q.front().d ? &straight_q : &diagonal_q;
+  for (;;) {
+    int best = 0;
+    for (int q = 1; q < kKinds; ++q) {
+      if (queues[q].front().d < queues[best].front().d) best = q;
     }
-    const Entry e = q->front();
-    q->pop();
+    const Entry e = queues[best].front();
+    if (!(e.d < inf)) return;  // every FIFO is empty
+    queues[best].pop();
     if (e.d > dist[e.i]) continue;  // stale
     if constexpr (kSettle) {
       if (settle[e.i]) {
@@ -147,54 +153,8 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
       }
     }
     forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
-      const double nd = e.d + ((dx != 0 && dy != 0) ? diagonal : straight);
-      if (nd < dist[n] && nd <= max_d) {
-        dist[n] = nd;
-        ((dx != 0 && dy != 0) ? diagonal_q : straight_q).push(nd, n);
-      }
-    });
-  }
-}
-
-/// runDijkstra() with a step into an unknown cell (passability 2) costing
-/// PathConfig::unknown_cost times its length: four step costs, one FIFO each, and the
-/// smallest front is the global minimum, as with two.
-template <bool kSettle>
-void runWeightedDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
-                         const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const double k = config.unknown_cost;
-  const double cost[4] = {grid.resolution(), grid.resolution() * kSqrt2, grid.resolution() * k,
-                          grid.resolution() * kSqrt2 * k};
-  const std::uint8_t* pass = pad.data();
-  const int w = pad.width();
-  Scratch& sc = scratch;
-  std::vector<double>& dist = sc.dist;
-  dist.assign(pad.size(), inf);
-  if (sc.weighted.size() < 2) sc.weighted.resize(2);
-  Fifo queues[4] = {Fifo(sc.straight, pad.size()), Fifo(sc.diagonal, pad.size()),
-                    Fifo(sc.weighted[0], pad.size()), Fifo(sc.weighted[1], pad.size())};
-  const int s = static_cast<int>(pad.padded(source.x, source.y));
-  dist[s] = 0.0;
-  queues[0].push(0.0, s);
-  const double max_d = config.max_distance;
-  for (;;) {
-    Fifo* q = nullptr;
-    for (Fifo& candidate : queues) {
-      if (!candidate.empty() && (q == nullptr || candidate.front().d < q->front().d)) q = &candidate;
-    }
-    if (q == nullptr) return;
-    const Entry e = q->front();
-    q->pop();
-    if (e.d > dist[e.i]) continue;  // stale
-    if constexpr (kSettle) {
-      if (settle[e.i]) {
-        settle[e.i] = 0;
-        if (--remaining == 0) return;
-      }
-    }
-    forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
-      const int kind = ((dx != 0 && dy != 0) ? 1 : 0) + (pass[n] == 2 ? 2 : 0);
+      int kind = (dx != 0 && dy != 0) ? 1 : 0;
+      if constexpr (kWeighted) kind += pass[n] == 2 ? 2 : 0;
       const double nd = e.d + cost[kind];
       if (nd < dist[n] && nd <= max_d) {
         dist[n] = nd;
@@ -204,14 +164,14 @@ void runWeightedDijkstra(const GridView& grid, const detail::PaddedPassability& 
   }
 }
 
-/// The Dijkstra of @p config: two step costs when unknown cells cost as much as free ones.
+/// The Dijkstra of @p config: two kinds of step when unknown cells cost as much as free ones.
 template <bool kSettle>
 void dijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cell source,
               const PathConfig& config, std::uint8_t* settle, std::size_t remaining) {
   if (config.unknown_cost == 1.0 || config.traversal != Traversal::UnknownFree) {
-    runDijkstra<kSettle>(grid, pad, source, config, settle, remaining);
+    runDijkstra<kSettle, false>(grid, pad, source, config, settle, remaining);
   } else {
-    runWeightedDijkstra<kSettle>(grid, pad, source, config, settle, remaining);
+    runDijkstra<kSettle, true>(grid, pad, source, config, settle, remaining);
   }
 }
 

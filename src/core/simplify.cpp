@@ -1,6 +1,7 @@
 #include "bodyguards/core/simplify.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -173,6 +174,36 @@ bool segmentPassable(const GridView& grid, Point2 a, Point2 b, Traversal travers
   }
   const Passability pass{&grid, traversal, blocked, grid.size()};
   return walkSegment(grid, a, b, pass);
+}
+
+std::vector<Point2> growTree(const GridView& grid, Point2 root, const std::vector<Point2>& samples,
+                             int max_nodes, double step, Traversal traversal, MaskView blocked) {
+  if (!(std::isfinite(step) && step > 0.0)) throw CoreError("step: must be a finite number > 0 [m]");
+  if (max_nodes < 0) throw CoreError("max_nodes: must be >= 0, got " + std::to_string(max_nodes));
+  const auto finite = [](Point2 p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+  if (!finite(root)) throw CoreError("root: must be finite [m]");
+  const Passability pass{&grid, traversal, blocked, grid.size()};
+  const double too_close = 0.5 * grid.resolution();
+  std::vector<Point2> tree{root};
+  tree.reserve(static_cast<std::size_t>(max_nodes) + 1);
+  for (const Point2& s : samples) {
+    if (tree.size() > static_cast<std::size_t>(max_nodes)) break;
+    if (!finite(s)) throw CoreError("samples: must be finite [m]");
+    std::size_t k = 0;
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < tree.size(); ++j) {
+      const double d = std::hypot(tree[j].x - s.x, tree[j].y - s.y);
+      if (d < gap) {
+        gap = d;
+        k = j;
+      }
+    }
+    if (gap < too_close) continue;  // already in the tree
+    const Point2 p = tree[k];
+    const Point2 next = gap <= step ? s : Point2{p.x + (s.x - p.x) / gap * step, p.y + (s.y - p.y) / gap * step};
+    if (walkSegment(grid, p, next, pass)) tree.push_back(next);
+  }
+  return {tree.begin() + 1, tree.end()};
 }
 
 WorldPath simplifyPath(const GridView& grid, const std::vector<Cell>& cells,

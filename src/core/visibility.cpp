@@ -7,16 +7,21 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 
 namespace bodyguards {
 
 namespace {
 
 /// Offsets of every cell of a disc and, per offset, the cells its sight line crosses
-/// strictly between the centre and the offset. Built once per radius and shared.
+/// strictly between the centre and the offset. Built once per radius and grid width, and
+/// shared: the crossed cells are kept as offsets of the flat cell index in a grid of that width.
 struct DiscTemplate {
   std::vector<int> dx;
   std::vector<int> dy;
+  std::vector<std::ptrdiff_t> ray_off;  // flat-index offsets of ray_x/ray_y
+  std::vector<std::ptrdiff_t> corner_off;
+  std::vector<std::ptrdiff_t> corner_off2;
   std::vector<int> ray_begin;  // rays of offset k are ray_x/ray_y[ray_begin[k] .. ray_begin[k+1])
   std::vector<int> ray_x;
   std::vector<int> ray_y;
@@ -68,7 +73,7 @@ void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y, 
   }
 }
 
-std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells) {
+std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells, int width) {
   auto t = std::make_shared<DiscTemplate>();
   const int r = static_cast<int>(std::floor(radius_cells));
   const double r2 = radius_cells * radius_cells;
@@ -84,23 +89,31 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells) {
   }
   t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
   t->corner_begin.push_back(static_cast<int>(t->corner_x.size()));
+  const auto flat = [width](int x, int y) { return static_cast<std::ptrdiff_t>(y) * width + x; };
+  for (std::size_t r = 0; r < t->ray_x.size(); ++r) t->ray_off.push_back(flat(t->ray_x[r], t->ray_y[r]));
+  for (std::size_t c = 0; c < t->corner_x.size(); ++c) {
+    t->corner_off.push_back(flat(t->corner_x[c], t->corner_y[c]));
+    t->corner_off2.push_back(flat(t->corner_x2[c], t->corner_y2[c]));
+  }
   return t;
 }
 
-/// The template of @p radius_cells (positive and finite), built once per radius and shared.
+/// The template of @p radius_cells (positive and finite) for grids @p width cells wide, built
+/// once per radius and width and shared.
 /// Keyed by the exact radius: a template depends on every bit of it (its floor, and r^2
 /// against each offset), so radii rounded to one key would all get whichever template was
 /// built first. 6.0 cells asked as 0.3 m at 0.05 m is 5.999999999999999 cells, a disc
 /// without the four cells at 6: keyed as 6 cells, it stood for 3 m at 0.5 m in later calls.
-std::shared_ptr<const DiscTemplate> discTemplate(double radius_cells) {
+std::shared_ptr<const DiscTemplate> discTemplate(double radius_cells, int width) {
   static std::mutex mutex;
-  static std::map<double, std::shared_ptr<const DiscTemplate>> cache;
+  static std::map<std::pair<double, int>, std::shared_ptr<const DiscTemplate>> cache;
   std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(radius_cells);
+  const auto key = std::make_pair(radius_cells, width);
+  auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  if (cache.size() >= 32) cache.clear();  // bounded: radii come from a few configs
-  auto t = buildTemplate(radius_cells);
-  cache.emplace(radius_cells, t);
+  if (cache.size() >= 32) cache.clear();  // bounded: radii and widths come from a few configs
+  auto t = buildTemplate(radius_cells, width);
+  cache.emplace(key, t);
   return t;
 }
 
@@ -121,17 +134,14 @@ double radiusInCells(const GridView& grid, double radius, const char* what) {
 /// True when offset @p k of @p t is in sight of @p center: no occupied cell on its sight
 /// line, and no corner it passes between two occupied cells.
 inline bool inSight(const GridView& grid, const DiscTemplate& t, std::size_t k, Cell center) {
-  const std::int8_t* data = grid.data();
+  // Intermediate cells lie between two in-grid cells, hence inside the grid.
+  const std::int8_t* at = grid.data() + grid.index(center);
   const int occ = grid.occupiedThreshold();
   for (int r = t.ray_begin[k]; r < t.ray_begin[k + 1]; ++r) {
-    // Intermediate cells lie between two in-grid cells, hence inside the grid.
-    if (data[grid.index(center.x + t.ray_x[r], center.y + t.ray_y[r])] >= occ) return false;
+    if (at[t.ray_off[r]] >= occ) return false;
   }
   for (int c = t.corner_begin[k]; c < t.corner_begin[k + 1]; ++c) {
-    if (data[grid.index(center.x + t.corner_x[c], center.y + t.corner_y[c])] >= occ &&
-        data[grid.index(center.x + t.corner_x2[c], center.y + t.corner_y2[c])] >= occ) {
-      return false;
-    }
+    if (at[t.corner_off[c]] >= occ && at[t.corner_off2[c]] >= occ) return false;
   }
   return true;
 }
@@ -154,7 +164,7 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
                 MaskView restrict_to) {
   grid.requireInside(center, "center");
   if (out.size() != grid.size()) throw CoreError("out: mask size differs from the grid");
-  const auto t = discTemplate(radiusInCells(grid, radius, "radius"));
+  const auto t = discTemplate(radiusInCells(grid, radius, "radius"), grid.width());
   const std::size_t n = t->dx.size();
   for (std::size_t k = 0; k < n; ++k) {
     const int x = center.x + t->dx[k];
@@ -169,7 +179,7 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
 
 std::size_t countVisibleUnknown(const GridView& grid, Cell center, double range) {
   grid.requireInside(center, "center");
-  const auto t = discTemplate(radiusInCells(grid, range, "range"));
+  const auto t = discTemplate(radiusInCells(grid, range, "range"), grid.width());
   const std::int8_t* data = grid.data();
   std::size_t count = 0;
   for (std::size_t k = 0; k < t->dx.size(); ++k) {
@@ -194,7 +204,7 @@ Mask reveal(const GridView& grid, Cell center, double range) {
   // Wall faces: an occupied cell in range next to a free cell in sight is seen too. The ray to
   // its centre may cross its neighbours (a long wall at a grazing angle), yet a beam reaching the
   // free cell beside it sees the face between them; cells behind the wall stay unseen.
-  const auto t = discTemplate(radiusInCells(grid, range, "range"));
+  const auto t = discTemplate(radiusInCells(grid, range, "range"), grid.width());
   const std::int8_t* data = grid.data();
   const int occ = grid.occupiedThreshold();
   const auto seenFree = [&](int x, int y) {

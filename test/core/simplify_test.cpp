@@ -109,3 +109,34 @@ TEST(Segment, CornerTouchCountsAsTouchingBothSideCells) {
   EXPECT_FALSE(segmentPassable(v, {0.5, 0.5}, {1.5, 1.5}, Traversal::KnownFree));
   EXPECT_TRUE(segmentPassable(v, {0.5, 0.5}, {0.5, 1.5}, Traversal::KnownFree));
 }
+
+TEST(GrowTree, SteersEachSampleToAtMostOneStepFromItsNearestNode) {
+  const AsciiGrid g(std::vector<std::string>(10, ".........."), 1.0);
+  const GridView v = g.view();
+  // (8.5, 0.5) is 8 m from the root: steered to 2 m; (2.6, 0.5) is then 0.1 m from that node.
+  const std::vector<Point2> nodes = growTree(v, {0.5, 0.5}, {{8.5, 0.5}, {2.6, 0.5}, {0.5, 1.5}}, 10, 2.0);
+  ASSERT_EQ(nodes.size(), 2u);
+  EXPECT_DOUBLE_EQ(nodes[0].x, 2.5);
+  EXPECT_DOUBLE_EQ(nodes[0].y, 0.5);
+  EXPECT_DOUBLE_EQ(nodes[1].x, 0.5);  // 1 m from the root: kept as drawn
+  EXPECT_DOUBLE_EQ(nodes[1].y, 1.5);
+}
+
+TEST(GrowTree, KeepsNoEdgeThroughAWallAndStopsAtMaxNodes) {
+  const AsciiGrid g({
+      "...#....",
+      "...#....",
+      "...#....",
+      "........",
+  });
+  const GridView v = g.view();
+  const std::vector<Point2> behind = growTree(v, {0.5, 0.5}, {{5.5, 0.5}}, 5, 10.0);
+  EXPECT_TRUE(behind.empty());
+  const std::vector<Point2> round = growTree(v, {0.5, 0.5}, {{0.5, 3.5}, {5.5, 3.5}, {5.5, 0.5}, {7.5, 0.5}}, 3, 10.0);
+  ASSERT_EQ(round.size(), 3u);  // the fourth sample comes after max_nodes
+  EXPECT_DOUBLE_EQ(round[2].x, 5.5);
+  EXPECT_DOUBLE_EQ(round[2].y, 0.5);
+  for (std::size_t k = 0; k < round.size(); ++k) EXPECT_TRUE(v.isFree(v.index(v.cellAt(round[k]))));
+  EXPECT_THROW(growTree(v, {0.5, 0.5}, {}, 3, 0.0), CoreError);
+  EXPECT_THROW(growTree(v, {0.5, 0.5}, {{NAN, 0.5}}, 3, 1.0), CoreError);
+}

@@ -197,3 +197,32 @@ TEST(CountVisibleUnknown, EqualsTheRevealedUnknownCellsFromEveryCell) {
   }
   EXPECT_THROW(countVisibleUnknown(v, {14, 0}, 1.0), CoreError);
 }
+
+TEST(LosDisc, TheSameRoomSeesTheSameInGridsOfEveryWidth) {
+  // Sight lines are kept as offsets of the flat cell index, per grid width: a room copied into
+  // a wider grid (same radius, asked right after) must cast the same shadow.
+  const std::vector<std::string> room = {
+      ".........", ".........", "...#.....", "...#..#..", ".........",
+      "..##.....", ".........", "....#....", ".........",
+  };
+  std::vector<std::string> wide;
+  for (const std::string& r : room) wide.push_back(r + std::string(20, '.'));
+  const AsciiGrid narrow_g(room);
+  const AsciiGrid wide_g(wide);
+  LosConfig cfg;
+  cfg.radius = 4.0;
+  for (int repeat = 0; repeat < 2; ++repeat) {
+    const Mask a = losDisc(narrow_g.view(), {4, 4}, cfg);
+    const Mask b = losDisc(wide_g.view(), {4, 4}, cfg);
+    for (int y = 0; y < 9; ++y) {
+      for (int x = 0; x < 9; ++x) {
+        EXPECT_EQ(a[narrow_g.view().index(x, y)], b[wide_g.view().index(x, y)]) << x << ", " << y;
+      }
+    }
+    EXPECT_EQ(countVisibleUnknown(narrow_g.view(), {4, 4}, 4.0), 0u);
+  }
+  // The wall at (3, 2)-(3, 3) hides (2, 1) from (4, 4); (1, 4) is in sight past it.
+  const Mask a = losDisc(narrow_g.view(), {4, 4}, cfg);
+  EXPECT_FALSE(a[narrow_g.view().index(2, 1)]);
+  EXPECT_TRUE(a[narrow_g.view().index(1, 4)]);
+}

@@ -191,3 +191,15 @@ def test_a_disc_depends_on_its_exact_radius_not_on_what_was_asked_before(whole, 
     squared = offsets[:, None] ** 2 + offsets[None, :] ** 2
     assert counts[whole] == np.count_nonzero(squared <= whole**2)
     assert counts[below] == counts[whole] - 4
+
+
+def test_grow_tree_keeps_edges_in_free_space_and_names_bad_samples():
+    grid = ascii_grid(["...#....", "...#....", "...#....", "........"])
+    nodes = core.grow_tree(grid, (0.5, 0.5), [(5.5, 0.5), (0.5, 3.5), (5.5, 3.5), (5.5, 0.5)], 10, 10.0)
+    # The first sample is behind the wall; the others go round it, one edge each.
+    np.testing.assert_array_equal(nodes, [[0.5, 3.5], [5.5, 3.5], [5.5, 0.5]])
+    assert core.grow_tree(grid, (0.5, 0.5), np.empty((0, 2)), 10, 1.0).shape == (0, 2)
+    with pytest.raises(ValueError, match="samples: expected shape"):
+        core.grow_tree(grid, (0.5, 0.5), np.zeros((3, 3)), 10, 1.0)
+    with pytest.raises(ValueError, match="step"):
+        core.grow_tree(grid, (0.5, 0.5), [(1.5, 0.5)], 10, -1.0)

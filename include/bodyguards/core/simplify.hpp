@@ -1,6 +1,7 @@
 #pragma once
 /// @file simplify.hpp
-/// @brief Any-angle shortcutting of grid paths with OMPL's path simplifier.
+/// @brief Straight segments through passable cells: any-angle shortcutting of grid paths
+/// with OMPL's path simplifier, and a tree steered from a root through given samples.
 
 #include <cstdint>
 #include <vector>
@@ -32,6 +33,19 @@ struct WorldPath {
 /// segment through a cell corner touches all cells around it).
 bool segmentPassable(const GridView& grid, Point2 a, Point2 b, Traversal traversal,
                      MaskView blocked = {});
+
+/// @brief Grows a tree from @p root [m] through @p samples [m], in their order (an RRT's
+/// extension step, with the samples drawn by the caller).
+///
+/// Each sample is steered to at most @p step [m] from its nearest node (the first of equally
+/// near ones) and kept when that edge is segmentPassable(); a sample within half a cell of its
+/// nearest node is skipped. Growth stops once @p max_nodes nodes besides the root are kept.
+/// @returns the kept nodes [m] in the order they were added, without the root
+/// @throws CoreError if @p step is not a finite number > 0, @p max_nodes < 0, or a point is
+/// not finite
+std::vector<Point2> growTree(const GridView& grid, Point2 root, const std::vector<Point2>& samples,
+                             int max_nodes, double step, Traversal traversal = Traversal::KnownFree,
+                             MaskView blocked = {});
 
 /// @brief Shortcuts a grid path (cell centres) into an any-angle path.
 ///

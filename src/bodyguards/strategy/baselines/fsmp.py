@@ -74,24 +74,12 @@ def sample_viewpoints(nav: core.GridMap, start: core.Point, rng: np.random.Gener
     if free.shape[0] == 0:
         return np.empty((0, 2))
     use_bias = bias_cells is not None and len(bias_cells) > 0 and bias > 0
-    tree = np.empty((nodes + 2, 2), dtype=np.float64)  # the root, then the nodes grown so far
-    tree[0] = np.asarray(start, dtype=np.float64)
-    size = 1
-    for _ in range(4 * nodes):
-        if size > nodes:
-            break
+    # Up to four samples per node; drawn one by one, so the stream is the sampler's own.
+    picks = np.empty((4 * nodes, 2), dtype=np.int64)
+    for k in range(4 * nodes):
         pool = bias_cells if use_bias and rng.random() < bias else free
-        sample = nav.centers_of(pool[rng.integers(pool.shape[0])])[0]
-        points = tree[:size]
-        gaps = np.hypot(points[:, 0] - sample[0], points[:, 1] - sample[1])
-        k = int(np.argmin(gaps))
-        if gaps[k] < 0.5 * nav.resolution:
-            continue  # already in the tree
-        new = sample if gaps[k] <= step else points[k] + (sample - points[k]) / gaps[k] * step
-        if core.segment_passable(nav, tuple(points[k]), tuple(new)):
-            tree[size] = new
-            size += 1
-    return tree[1:size].copy()
+        picks[k] = pool[rng.integers(pool.shape[0])]
+    return core.grow_tree(nav, start, nav.centers_of(picks), nodes, step)
 
 
 def best_per_cost(gains: Sequence[float], costs: Sequence[float], cost_offset: float) -> Optional[int]:
