@@ -53,25 +53,20 @@ class Buffer {
 
 /// A FIFO over a reused buffer sized for the worst case: the head just advances.
 /// Each directed move relaxes at most once (only a cell's final pop relaxes), so one kind
-/// of step pushes at most 4 entries per cell. An entry at infinity always follows the last
-/// one, so the front of an empty FIFO is infinitely far and needs no emptiness check.
+/// of step pushes at most 4 entries per cell.
 class Fifo {
  public:
   Fifo() = default;
   Fifo(std::vector<Entry>& buffer, std::size_t cells) {
-    if (buffer.size() < 4 * cells + 2) buffer.resize(4 * cells + 2);
+    if (buffer.size() < 4 * cells + 1) buffer.resize(4 * cells + 1);
     items_ = buffer.data();
-    items_[0] = kEnd;
   }
+  bool empty() const { return head_ == tail_; }
   const Entry& front() const { return items_[head_]; }
   void pop() { ++head_; }
-  void push(double d, int i) {
-    items_[tail_++] = Entry{d, i};
-    items_[tail_] = kEnd;
-  }
+  void push(double d, int i) { items_[tail_++] = Entry{d, i}; }
 
  private:
-  static constexpr Entry kEnd{std::numeric_limits<double>::infinity(), -1};
   Entry* items_ = nullptr;
   std::size_t head_ = 0;
   std::size_t tail_ = 0;
@@ -138,13 +133,13 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
   queues[0].push(0.0, s);
   const double max_d = config.max_distance;
   for (;;) {
-    int best = 0;
-    for (int q = 1; q < kKinds; ++q) {
-      if (queues[q].front().d < queues[best].front().d) best = q;
+    Fifo* best = nullptr;
+    for (Fifo& q : queues) {
+      if (!q.empty() && (best == nullptr || q.front().d < best->front().d)) best = &q;
     }
-    const Entry e = queues[best].front();
-    if (!(e.d < inf)) return;  // every FIFO is empty
-    queues[best].pop();
+    if (best == nullptr) return;  // every FIFO is empty
+    const Entry e = best->front();
+    best->pop();
     if (e.d > dist[e.i]) continue;  // stale
     if constexpr (kSettle) {
       if (settle[e.i]) {
