@@ -27,7 +27,8 @@ void requireLayout(const py::array& a, const char* name) {
 PyGrid makeGrid(const py::handle& data, double resolution, double origin_x, double origin_y,
                 int occupied_threshold) {
   py::array a = checkedArray(data, "data");
-  if (!a.dtype().is(py::dtype::of<std::int8_t>())) {
+  // equal(), not is(): an unpickled array's dtype equals int8 without being numpy's instance.
+  if (!a.dtype().equal(py::dtype::of<std::int8_t>())) {
     throw CoreError("data: expected dtype int8 (nav_msgs/OccupancyGrid), got " +
                     std::string(py::str(a.dtype())));
   }
@@ -42,7 +43,7 @@ PyGrid makeGrid(const py::handle& data, double resolution, double origin_x, doub
 MaskView maskArg(const PyGrid& grid, const py::object& obj, const char* name) {
   if (obj.is_none()) return {};
   py::array a = checkedArray(obj, name);
-  const bool ok_dtype = a.dtype().is(py::dtype::of<bool>()) || a.dtype().is(py::dtype::of<std::uint8_t>());
+  const bool ok_dtype = a.dtype().equal(py::dtype::of<bool>()) || a.dtype().equal(py::dtype::of<std::uint8_t>());
   if (!ok_dtype) {
     throw CoreError(std::string(name) + ": expected dtype bool or uint8, got " +
                     std::string(py::str(a.dtype())));

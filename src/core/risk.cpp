@@ -39,15 +39,17 @@ Mask riskRegions(const GridView& grid, const std::vector<AdversaryCell>& adversa
 
 std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& config) {
   config.validate();
-  Mask boundary = frontierMask(grid, config.ignore_border);
-  if (config.min_cluster_size > 1) {
+  Mask boundary;
+  if (config.min_cluster_size > 1) {  // the cells of clusters large enough
     FrontierConfig fc;
     fc.ignore_border = config.ignore_border;
     fc.min_cluster_size = config.min_cluster_size;
-    std::fill(boundary.begin(), boundary.end(), 0);
+    boundary.assign(grid.size(), 0);
     for (const FrontierCluster& f : findFrontiers(grid, fc)) {
       for (int i : f.cells) boundary[i] = 1;
     }
+  } else {
+    boundary = frontierMask(grid, config.ignore_border);
   }
   // Clamped before rounding: a step beyond the grid just means one sample per grid.
   const double step_cells = std::min(config.sample_step / grid.resolution(), 1e6);
@@ -73,9 +75,7 @@ Mask potentialRiskZones(const GridView& grid, const RiskZoneConfig& config) {
   Mask known_free(grid.size(), 0);
   for (std::size_t i = 0; i < grid.size(); ++i) known_free[i] = grid.isFree(i) ? 1 : 0;
   Mask out(grid.size(), 0);
-  for (const Cell& c : samples) {
-    addLosDisc(grid, c, config.risk_range, out, MaskView{known_free.data()});
-  }
+  addLosDiscs(grid, samples, config.risk_range, out, MaskView{known_free.data()});
   return out;
 }
 
@@ -108,15 +108,16 @@ Mask pocketZones(const GridView& filled, const GridView& sight, double risk_rang
   if (!(risk_range > 0.0) || !std::isfinite(risk_range)) {
     throw CoreError("risk_range: must be finite and > 0 [m], got " + std::to_string(risk_range));
   }
-  std::vector<AdversaryCell> pockets;
+  std::vector<Cell> pockets;
   for (int y = 0; y < filled.height(); ++y) {
     for (int x = 0; x < filled.width(); ++x) {
       const std::size_t i = filled.index(x, y);
-      if (sight.data()[i] < 0 && filled.data()[i] >= 0) pockets.push_back({{x, y}, risk_range});
+      if (sight.data()[i] < 0 && filled.data()[i] >= 0) pockets.push_back({x, y});
     }
   }
-  if (pockets.empty()) return Mask(filled.size(), 0);
-  Mask out = riskRegions(sight, pockets);
+  Mask out(filled.size(), 0);
+  if (pockets.empty()) return out;
+  addLosDiscs(sight, pockets, risk_range, out);  // the pockets' risk regions
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = filled.isFree(i) ? out[i] : 0;  // Z_h is known free space
   return out;
 }

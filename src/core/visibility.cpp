@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -22,6 +23,11 @@ struct DiscTemplate {
   std::vector<std::ptrdiff_t> ray_off;  // flat-index offsets of ray_x/ray_y
   std::vector<std::ptrdiff_t> corner_off;
   std::vector<std::ptrdiff_t> corner_off2;
+  // Rows of the disc: offsets of row dy are k = row_first[dy + r] + (dx + row_half[dy + r]),
+  // dx from -row_half to +row_half (offsets are built row by row, dx increasing).
+  int r = 0;
+  std::vector<int> row_first;
+  std::vector<int> row_half;
   std::vector<int> ray_begin;  // rays of offset k are ray_x/ray_y[ray_begin[k] .. ray_begin[k+1])
   std::vector<int> ray_x;
   std::vector<int> ray_y;
@@ -77,7 +83,9 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells, int width
   auto t = std::make_shared<DiscTemplate>();
   const int r = static_cast<int>(std::floor(radius_cells));
   const double r2 = radius_cells * radius_cells;
+  t->r = r;
   for (int dy = -r; dy <= r; ++dy) {
+    t->row_first.push_back(static_cast<int>(t->dx.size()));
     for (int dx = -r; dx <= r; ++dx) {
       if (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy > r2) continue;
       t->dx.push_back(dx);
@@ -89,6 +97,10 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells, int width
   }
   t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
   t->corner_begin.push_back(static_cast<int>(t->corner_x.size()));
+  for (int row = 0; row <= 2 * r; ++row) {
+    const int end = row < 2 * r ? t->row_first[row + 1] : static_cast<int>(t->dx.size());
+    t->row_half.push_back((end - t->row_first[row] - 1) / 2);  // dx = -half .. half
+  }
   const auto flat = [width](int x, int y) { return static_cast<std::ptrdiff_t>(y) * width + x; };
   for (std::size_t r = 0; r < t->ray_x.size(); ++r) t->ray_off.push_back(flat(t->ray_x[r], t->ray_y[r]));
   for (std::size_t c = 0; c < t->corner_x.size(); ++c) {
@@ -174,6 +186,45 @@ void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
     if (out[target]) continue;
     if (!restrict_to.empty() && !restrict_to[target]) continue;
     if (inSight(grid, *t, k, center)) out[target] = 1;
+  }
+}
+
+void addLosDiscs(const GridView& grid, const std::vector<Cell>& centers, double radius, Mask& out,
+                 MaskView restrict_to) {
+  if (out.size() != grid.size()) throw CoreError("out: mask size differs from the grid");
+  for (const Cell& c : centers) grid.requireInside(c, "center");
+  const auto t = discTemplate(radiusInCells(grid, radius, "radius"), grid.width());
+  // Cells still to be decided: in restrict_to and not yet in out. A cell out of sight of one
+  // centre stays a candidate for the next.
+  std::vector<std::uint8_t> open(grid.size());
+  for (std::size_t i = 0; i < open.size(); ++i) open[i] = ((restrict_to.empty() || restrict_to[i]) && !out[i]) ? 1 : 0;
+  const int w = grid.width();
+  for (const Cell& center : centers) {
+    for (int row = 0; row <= 2 * t->r; ++row) {
+      const int y = center.y + row - t->r;
+      if (y < 0 || y >= grid.height()) continue;
+      const int half = t->row_half[row];
+      const int x_lo = std::max(0, center.x - half);
+      const int x_hi = std::min(w - 1, center.x + half);
+      const std::uint8_t* line = open.data() + static_cast<std::size_t>(y) * w;
+      for (int x = x_lo; x <= x_hi; ++x) {
+        if (x + 8 <= x_hi + 1) {
+          std::uint64_t chunk;
+          std::memcpy(&chunk, line + x, sizeof chunk);
+          if (chunk == 0) {
+            x += 7;
+            continue;
+          }
+        }
+        if (!line[x]) continue;
+        const std::size_t k = static_cast<std::size_t>(t->row_first[row] + (x - center.x) + half);
+        if (inSight(grid, *t, k, center)) {
+          const std::size_t i = static_cast<std::size_t>(y) * w + x;
+          out[i] = 1;
+          open[i] = 0;
+        }
+      }
+    }
   }
 }
 

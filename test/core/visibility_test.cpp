@@ -226,3 +226,38 @@ TEST(LosDisc, TheSameRoomSeesTheSameInGridsOfEveryWidth) {
   EXPECT_FALSE(a[narrow_g.view().index(2, 1)]);
   EXPECT_TRUE(a[narrow_g.view().index(1, 4)]);
 }
+
+TEST(LosDiscs, AddsTheSameCellsAsOneDiscAtATime) {
+  // Random rooms, radii and centres (some near the border): the union of addLosDiscs()
+  // restricted to free cells equals addLosDisc() called centre by centre.
+  std::uint32_t seed = 7;
+  const auto next = [&seed]() {
+    seed = seed * 1664525u + 1013904223u;
+    return seed >> 8;
+  };
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 10 + static_cast<int>(next() % 40);
+    const int h = 10 + static_cast<int>(next() % 40);
+    std::vector<std::int8_t> cells(static_cast<std::size_t>(w) * h, kFree);
+    for (auto& c : cells) {
+      const unsigned roll = next() % 100;
+      c = roll < 15 ? kOccupied : (roll < 30 ? kUnknown : kFree);
+    }
+    const GridView v(cells.data(), w, h, 0.2);
+    Mask free(v.size(), 0);
+    for (std::size_t i = 0; i < v.size(); ++i) free[i] = v.isFree(i) ? 1 : 0;
+    std::vector<Cell> centers;
+    for (int k = 0; k < 12; ++k) centers.push_back({static_cast<int>(next() % w), static_cast<int>(next() % h)});
+    const double radius = 0.2 * (2 + next() % 12) + 0.05;
+    Mask one_by_one(v.size(), 0);
+    for (const Cell& c : centers) addLosDisc(v, c, radius, one_by_one, MaskView{free.data()});
+    Mask together(v.size(), 0);
+    addLosDiscs(v, centers, radius, together, MaskView{free.data()});
+    EXPECT_EQ(one_by_one, together) << "trial " << trial;
+    Mask unrestricted(v.size(), 0);
+    for (const Cell& c : centers) addLosDisc(v, c, radius, unrestricted);
+    Mask unrestricted_together(v.size(), 0);
+    addLosDiscs(v, centers, radius, unrestricted_together);
+    EXPECT_EQ(unrestricted, unrestricted_together) << "trial " << trial;
+  }
+}

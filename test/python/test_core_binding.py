@@ -203,3 +203,14 @@ def test_grow_tree_keeps_edges_in_free_space_and_names_bad_samples():
         core.grow_tree(grid, (0.5, 0.5), np.zeros((3, 3)), 10, 1.0)
     with pytest.raises(ValueError, match="step"):
         core.grow_tree(grid, (0.5, 0.5), [(1.5, 0.5)], 10, -1.0)
+
+
+def test_unpickled_grids_and_masks_are_accepted():
+    # An unpickled array's dtype equals int8 (bool) without being numpy's own instance; the
+    # binding once compared by identity and refused a saved map as "expected int8, got int8".
+    import pickle
+
+    data = pickle.loads(pickle.dumps(np.zeros((3, 4), np.int8)))
+    blocked = pickle.loads(pickle.dumps(np.zeros((3, 4), bool)))
+    grid = core.GridMap(data, 1.0)
+    assert core.distance_field(grid, (0.5, 0.5), blocked=blocked)[2, 3] == pytest.approx(2 * math.sqrt(2) + 1)

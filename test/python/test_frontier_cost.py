@@ -8,7 +8,11 @@ import pytest
 
 from bodyguards import core
 from bodyguards.strategy.frontier_cost import FrontierWeights, next_frontier_costs
+from bodyguards.strategy.operator import OperatorParams
 from conftest import ascii_grid
+
+# Small zones, every frontier cell a cluster, unknown space as free as known (the paper's g).
+ZONES = OperatorParams(risk_range=2.0, sample_step=1.0, min_cluster_size=1, unknown_cost=1.0)
 
 # A corridor with unexplored ends: west (near the robot) and east (towards the goal).
 GRID_ROWS = [
@@ -31,7 +35,7 @@ GOAL = (21.5, 2.5)
 
 def test_costs_combine_robot_distance_and_via_distance():
     costs = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, weights=FrontierWeights(1.0, 1.0),
-                                risk_range=2.0, sample_step=1.0)
+                                operator=ZONES)
     assert len(costs) >= 2
     for c in costs:
         assert c.cost == pytest.approx(c.robot_distance + c.via_distance)
@@ -40,19 +44,19 @@ def test_costs_combine_robot_distance_and_via_distance():
 
 def test_operator_progress_dominates_when_w2_is_large():
     best = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, weights=FrontierWeights(0.01, 1.0),
-                               risk_range=2.0, sample_step=1.0)[0]
+                               operator=ZONES)[0]
     assert best.frontier.centroid[0] > 15  # the east end, towards the goal
 
 
 def test_robot_travel_dominates_when_w1_is_large():
     best = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, weights=FrontierWeights(1.0, 0.01),
-                               risk_range=2.0, sample_step=1.0)[0]
+                               operator=ZONES)[0]
     assert best.frontier.centroid[0] < 8  # the near, west end
 
 
 def test_frontier_behind_a_known_risk_region_is_unreachable_for_the_operator():
     adversary = core.Adversary((12.5, 2.5), 3.0)
-    costs = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, [adversary], risk_range=2.0, sample_step=1.0)
+    costs = next_frontier_costs(corridor(), ROBOT, OPERATOR, GOAL, [adversary], operator=ZONES)
     east = [c for c in costs if c.frontier.centroid[0] > 15]
     assert east and all(math.isinf(c.via_distance) for c in east)
 
@@ -79,7 +83,7 @@ def test_a_cluster_whose_representative_is_out_of_reach_is_costed_at_its_reachab
     robot = (2.5, 4.5)
     (cluster,) = core.frontiers(grid)
     assert math.isinf(core.distances_to(grid, robot, [cluster.representative_cell])[0])  # the strip's
-    (cost,) = next_frontier_costs(grid, robot, robot, (9.5, 4.5), risk_range=2.0, sample_step=1.0)
+    (cost,) = next_frontier_costs(grid, robot, robot, (9.5, 4.5), operator=ZONES)
     path = core.astar(grid, robot, cost.frontier.representative)
     assert path.found and cost.robot_distance == pytest.approx(path.length)
     assert cost.frontier.representative_cell in {tuple(c) for c in cluster.cells}

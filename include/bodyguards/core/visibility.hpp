@@ -37,6 +37,12 @@ Mask losDisc(const GridView& grid, Cell center, const LosConfig& config = {});
 void addLosDisc(const GridView& grid, Cell center, double radius, Mask& out,
                 MaskView restrict_to = {});
 
+/// @brief addLosDisc() for each of @p centers in turn: the union of many overlapping discs of
+/// one radius, as potential risk zones are. The same cells as the calls one by one; runs of
+/// cells already added or outside @p restrict_to (when not empty) are skipped eight at a time.
+void addLosDiscs(const GridView& grid, const std::vector<Cell>& centers, double radius, Mask& out,
+                 MaskView restrict_to = {});
+
 /// @brief The cells visible from @p center within @p range [m]: the simulator's sensor footprint.
 /// The line-of-sight disc plus the wall faces beside it: an occupied cell in range that is a
 /// 4-neighbour of a free cell in sight (a wall seen at a grazing angle).

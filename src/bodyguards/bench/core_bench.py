@@ -57,8 +57,7 @@ def _bodyguards_ops(scene: SyntheticScene) -> dict[str, Callable[[], object]]:
         "risk_zones": lambda: core.potential_risk_zones(known, LOS_RADIUS),
         "update_safe": lambda: core.update_safe(known, zones, risk),
         "planning_cycle": lambda: next_frontier_costs(
-            known, scene.far, scene.start, scene.goal, adversaries, risk_range=LOS_RADIUS,
-            unknown_cost=OperatorParams().unknown_cost,
+            known, scene.far, scene.start, scene.goal, adversaries, operator=OperatorParams(risk_range=LOS_RADIUS),
         ),
     }
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from bodyguards import core
+from bodyguards.strategy.operator import OperatorParams
 
 
 @dataclass(frozen=True)
@@ -46,11 +47,8 @@ def next_frontier_costs(
     goal: core.Point,
     adversaries: Sequence[core.Adversary] = (),
     weights: FrontierWeights = FrontierWeights(),
-    risk_range: float = 3.0,
-    sample_step: float = 0.4,
-    min_cluster_size: int = 1,
+    operator: OperatorParams | None = None,
     nav_map: core.GridMap | None = None,
-    unknown_cost: float = 1.0,
 ) -> list[FrontierCost]:
     """Costs of every frontier of the robot's map, cheapest first.
 
@@ -68,13 +66,16 @@ def next_frontier_costs(
     otherwise the whole cluster would count as out of reach.
     ``nav_map``, when given, is the map the robot drives on (its frontiers and ``chi`` still
     come from ``robot_map``, e.g. a view where uncleared space is unknown).
-    ``unknown_cost`` weighs ``g``'s steps into unknown cells (``OperatorParams.unknown_cost``).
+    The zones, the smallest frontier and the weight of ``g``'s steps into unknown cells are
+    the operator's (``operator``: ``risk_range``, ``sample_step``, ``min_cluster_size``,
+    ``unknown_cost``; default ``OperatorParams()``), since ``chi`` is the operator's way.
     """
-    fronts = core.frontiers(robot_map, min_cluster_size=min_cluster_size)
+    operator = operator if operator is not None else OperatorParams()
+    fronts = core.frontiers(robot_map, min_cluster_size=operator.min_cluster_size)
     if not fronts:
         return []
-    safe = core.safe_map(robot_map, adversaries, risk_range=risk_range, sample_step=sample_step,
-                         min_cluster_size=min_cluster_size)
+    safe = core.safe_map(robot_map, adversaries, risk_range=operator.risk_range, sample_step=operator.sample_step,
+                         min_cluster_size=operator.min_cluster_size)
     reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
     # Only the representatives' distances count: searches that stop once they are settled.
     nav = nav_map if nav_map is not None else robot_map
@@ -84,7 +85,8 @@ def next_frontier_costs(
         fronts = _reachable_representatives(nav, robot_position, fronts, robot_d)
         reps = np.array([f.representative_cell for f in fronts], dtype=np.int32)
     d_operator = core.distances_to(robot_map, operator_position, reps, blocked=safe.risk)
-    g_goal = core.distances_to(safe.grid, goal, reps, core.Traversal.UNKNOWN_FREE, unknown_cost=unknown_cost)
+    g_goal = core.distances_to(safe.grid, goal, reps, core.Traversal.UNKNOWN_FREE,
+                                unknown_cost=operator.unknown_cost)
     via = d_operator + g_goal
     cost = weights.w1 * robot_d + weights.w2 * via
     order = np.argsort(cost, kind="stable")

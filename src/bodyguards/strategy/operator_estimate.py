@@ -47,3 +47,10 @@ def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, 
     position, rest = _walk(news.position, waypoints, speed * max(0.0, t - news.time))
     remaining = sum(math.dist(a, b) for a, b in zip([position, *rest[:-1]], rest))
     return position, rest, t + remaining / speed
+
+
+def operator_waiting(robot: AgentView, t: float) -> bool:
+    """True when the operator is estimated to have reached its temporary goal by time ``t`` [s]
+    (and waits there for news); False without news of it."""
+    estimate = estimate_operator(robot, t)
+    return estimate is not None and estimate[2] <= t

@@ -20,7 +20,7 @@ from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
 from bodyguards.strategy.operator import OperatorParams, plan_operator
-from bodyguards.strategy.operator_estimate import estimate_operator
+from bodyguards.strategy.operator_estimate import estimate_operator, operator_waiting
 from bodyguards.strategy.operator_search import back_to_start, search_plan
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
@@ -159,7 +159,7 @@ class BodyGuardsRobot:
                 return self._maybe_return(t, robot, tail, postpone=peer)
             return tail
         p = self.params
-        if p.ring_operator_first and robot.operator_news is not None and estimate_operator(robot, t)[2] <= t:
+        if p.ring_operator_first and operator_waiting(robot, t):
             # E13: the operator waits at its temporary goal for news or a cleared zone: serve it
             # as without a ring; appointments wait (a peer gives up after meeting_timeout), and
             # those already past it no longer hold a return back.
@@ -207,9 +207,7 @@ class BodyGuardsRobot:
                 targets = unfill_blocking_pockets(view, targets, robot.knowledge.adversary_list(), operator_position,
                                                   robot.params.goal, op.risk_range)
             costs = next_frontier_costs(targets, start, operator_position, robot.params.goal,
-                                        robot.knowledge.adversary_list(), p.weights, op.risk_range, op.sample_step,
-                                        op.min_cluster_size, nav_map=robot.knowledge.grid,
-                                        unknown_cost=op.unknown_cost)
+                                        robot.knowledge.adversary_list(), p.weights, op, nav_map=robot.knowledge.grid)
             if any(math.isfinite(c.robot_distance) for c in costs):
                 break
         return targets, costs

@@ -30,8 +30,9 @@ from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.news import news_moves_operator
 from bodyguards.strategy.operator import OperatorParams
+from bodyguards.strategy.operator_estimate import estimate_operator, operator_waiting
 from bodyguards.strategy.returns import ReturnParams
-from bodyguards.strategy.robot import RETURN_BY_NEWS, BodyGuardsRobot, RobotParams, estimate_operator
+from bodyguards.strategy.robot import RETURN_BY_NEWS, BodyGuardsRobot, RobotParams
 
 RETURN_BY_TIMER = "timer"  # ``memory["return_rule"]`` of a TTC return
 
@@ -52,12 +53,6 @@ def has_news(robot: AgentView) -> bool:
     if news is None or robot.memory.get("stale_news") == news.time:
         return False
     return robot.knowledge.version != robot.memory.get("shared_version")
-
-
-def operator_waiting(robot: AgentView, t: float) -> bool:
-    """True when the operator is estimated to have reached its temporary goal by time ``t`` [s]."""
-    estimate = estimate_operator(robot, t)
-    return estimate is not None and estimate[2] <= t
 
 
 def return_to_temporary_goal(t: float, robot: AgentView, rule: str) -> Optional[Plan]:
