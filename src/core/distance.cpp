@@ -65,6 +65,7 @@ class Fifo {
   const Entry& front() const { return items_[head_]; }
   void pop() { ++head_; }
   void push(double d, int i) { items_[tail_++] = Entry{d, i}; }
+  std::size_t tail() const { return tail_; }
 
  private:
   Entry* items_ = nullptr;
@@ -85,6 +86,10 @@ constexpr int kReducedCosts = 6;
 
 struct Scratch {
   std::vector<double> dist;
+  // dist is all infinity again (distancesTo() resets the cells its search pushed, listed in
+  // the first pushed[q] entries of steps[q]), so the next search needs no full reset.
+  bool dist_clean = false;
+  std::size_t pushed[4] = {};
   Buffer<OpenEntry> open[kReducedCosts];
   std::vector<Entry> steps[4];  // runDijkstra()'s FIFOs, one per kind of step
   std::vector<int> parent;
@@ -125,9 +130,13 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
   const int w = pad.width();
   Scratch& sc = scratch;  // one thread-local lookup, not one per access
   std::vector<double>& dist = sc.dist;
-  dist.assign(pad.size(), inf);
+  if (!sc.dist_clean || dist.size() != pad.size()) dist.assign(pad.size(), inf);
+  sc.dist_clean = false;
   Fifo queues[kKinds];
   for (int q = 0; q < kKinds; ++q) queues[q] = Fifo(sc.steps[q], pad.size());
+  const auto done = [&]() {  // what the search wrote into dist, for resetDist()
+    for (int q = 0; q < 4; ++q) sc.pushed[q] = q < kKinds ? queues[q].tail() : 0;
+  };
   const int s = static_cast<int>(pad.padded(source.x, source.y));
   dist[s] = 0.0;
   queues[0].push(0.0, s);
@@ -137,14 +146,14 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
     for (Fifo& q : queues) {
       if (!q.empty() && (best == nullptr || q.front().d < best->front().d)) best = &q;
     }
-    if (best == nullptr) return;  // every FIFO is empty
+    if (best == nullptr) return done();  // every FIFO is empty
     const Entry e = best->front();
     best->pop();
     if (e.d > dist[e.i]) continue;  // stale
     if constexpr (kSettle) {
       if (settle[e.i]) {
         settle[e.i] = 0;  // popped unstale: its distance is final
-        if (--remaining == 0) return;
+        if (--remaining == 0) return done();
       }
     }
     forEachMove(pass, w, e.i, [&](int n, int dx, int dy) {
@@ -157,6 +166,18 @@ void runDijkstra(const GridView& grid, const detail::PaddedPassability& pad, Cel
       }
     });
   }
+}
+
+/// Sets the cells of scratch.dist that the last search wrote (each write pushed an entry)
+/// back to infinity, which costs that search's share of the grid instead of all of it.
+void resetDist() {
+  Scratch& sc = scratch;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int q = 0; q < 4; ++q) {
+    const Entry* items = sc.steps[q].data();
+    for (std::size_t j = 0; j < sc.pushed[q]; ++j) sc.dist[items[j].i] = inf;
+  }
+  sc.dist_clean = true;
 }
 
 /// The Dijkstra of @p config: two kinds of step when unknown cells cost as much as free ones.
@@ -205,6 +226,7 @@ std::vector<double> distancesTo(const GridView& grid, Cell source, const std::ve
   dijkstra<true>(grid, pad, source, config, settle.data(), remaining);
   const std::vector<double>& dist = scratch.dist;
   for (std::size_t k = 0; k < targets.size(); ++k) out[k] = dist[pad.padded(targets[k].x, targets[k].y)];
+  resetDist();
   return out;
 }
 
@@ -260,6 +282,7 @@ GridPath astar(const GridView& grid, Cell start, Cell goal, const PathConfig& co
   std::size_t heads[kReducedCosts] = {};
   for (int k = 0; k < kReducedCosts; ++k) queues[k].clear();
   std::vector<double>& cost = sc.dist;
+  sc.dist_clean = false;
   std::vector<int>& parent = sc.parent;
   std::vector<std::uint8_t>& closed = sc.closed;
   cost.assign(pad.size(), inf);
