@@ -17,7 +17,7 @@ import json
 import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Tuple
+from typing import List, Tuple
 
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.metrics import summary
@@ -81,14 +81,14 @@ def main(argv: List[str]) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     bad = 0
     total = 0.0
-    walls: Dict[str, float] = {}
+    runs = 0
     for spec in PINNED if pinned else SPREAD:
         name = run_name(spec)
         if only and only not in name:
             continue
         result, wall = run_one(*spec)
         total += wall
-        walls[name] = wall
+        runs += 1
         path = folder / f"{name}.json"
         if mode == "record":
             path.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
@@ -99,8 +99,8 @@ def main(argv: List[str]) -> int:
             diff = sorted(k for k in set(want) | set(got) if want.get(k) != got.get(k))
             bad += bool(diff)
             print(f"{name}: {'SAME' if not diff else 'DIFFERS ' + str(diff)} {wall:.1f} s", flush=True)
-    print(f"{len(walls)} runs, {total:.1f} s wall, {bad} differ")
-    (folder / f"walls_{mode}.json").write_text(json.dumps(walls, indent=1) + "\n")
+    # Nothing else is written: a check must not change the stored summaries' folder.
+    print(f"{runs} runs, {total:.1f} s wall, {bad} differ")
     return 1 if bad else 0
 
 
