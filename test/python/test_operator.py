@@ -51,15 +51,6 @@ def test_known_risk_region_is_avoided_and_can_trap_the_operator():
     assert plan.path == () and math.isinf(plan.estimate)  # the only corridor is covered: wait
 
 
-def test_a_cautious_operator_walks_only_a_known_safe_route_to_the_goal():
-    cautious = OperatorParams(risk_range=2.0, sample_step=0.2, min_cluster_size=1, known_route_only=True)
-    plan = plan_operator((1.5, 2.5), ROOM, [], (12.5, 2.5), cautious)
-    assert plan.path == () and math.isinf(plan.estimate)  # a frontier is there, the goal is not known
-    known = ROOM.with_data(np.where(ROOM.data < 0, np.int8(core.FREE), ROOM.data).astype(np.int8))
-    plan = plan_operator((1.5, 2.5), known, [], (12.5, 2.5), cautious)
-    assert plan.to_goal and plan.estimate == pytest.approx(11.0)
-
-
 def test_operator_waits_when_nothing_safe_is_left():
     everything_unknown = ROOM.with_data(np.full(ROOM.shape, core.UNKNOWN, np.int8))
     plan = plan_operator((1.5, 2.5), everything_unknown, [], (12.5, 2.5), PARAMS)

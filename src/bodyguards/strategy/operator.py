@@ -34,9 +34,6 @@ class OperatorParams:
             the operator heads for the farthest of them (:func:`pick_frontier`) [m], >= 0.
         unknown_cost: in ``g`` of ``def:via-distance``, a step into an unknown cell costs this
             many times its length, >= 1; 1 is the paper's unknown-as-free (E12).
-        known_route_only: the operator waits until its safe map reaches ``p_G`` and only then
-            walks, the known safe way (no temporary goals): a cautious operator that never
-            walks into a dead end, kept to measure what the paper's walking operator gains.
     """
 
     risk_range: float = 3.0
@@ -47,7 +44,6 @@ class OperatorParams:
     potential_zones: bool = True
     tie_margin: float = 1.0
     unknown_cost: float = 2.0
-    known_route_only: bool = False
 
     def __post_init__(self) -> None:
         for name in ("risk_range", "sample_step"):
@@ -160,8 +156,6 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
         direct = float(core.distances_to(safe, position, np.array([[gx, gy]], dtype=np.int32))[0])
         if math.isfinite(direct):
             target, estimate, to_goal = goal, direct, True
-    if target is None and params.known_route_only:
-        return OperatorPlan((), position, math.inf, False)
     if target is None:
         best, estimate = via_estimates(safe, position, goal, params.min_cluster_size, params.tie_margin,
                                        params.unknown_cost)
