@@ -20,30 +20,27 @@ namespace {
 struct DiscTemplate {
   std::vector<int> dx;
   std::vector<int> dy;
-  std::vector<std::ptrdiff_t> ray_off;  // flat-index offsets of ray_x/ray_y
-  std::vector<std::ptrdiff_t> corner_off;
-  std::vector<std::ptrdiff_t> corner_off2;
   // Rows of the disc: offsets of row dy are k = row_first[dy + r] + (dx + row_half[dy + r]),
   // dx from -row_half to +row_half (offsets are built row by row, dx increasing).
   int r = 0;
   std::vector<int> row_first;
   std::vector<int> row_half;
-  std::vector<int> ray_begin;  // rays of offset k are ray_x/ray_y[ray_begin[k] .. ray_begin[k+1])
-  std::vector<int> ray_x;
-  std::vector<int> ray_y;
-  // Exact corner crossings of offset k: cell pairs corner_*[corner_begin[k] .. corner_begin[k+1])
+  std::vector<int> ray_begin;  // the line of offset k is ray_off[ray_begin[k] .. ray_begin[k+1])
+  std::vector<std::ptrdiff_t> ray_off;
+  // Exact corner crossings of offset k: cell pairs corner_off/corner_off2[corner_begin[k] ..
+  // corner_begin[k+1])
   std::vector<int> corner_begin;
-  std::vector<int> corner_x;  // (x, y) and (x2, y2) of each pair
-  std::vector<int> corner_y;
-  std::vector<int> corner_x2;
-  std::vector<int> corner_y2;
+  std::vector<std::ptrdiff_t> corner_off;
+  std::vector<std::ptrdiff_t> corner_off2;
 };
 
-/// Cells crossed by the segment between the centres of (0,0) and (dx,dy), exclusive of both.
+/// Cells crossed by the segment between the centres of (0,0) and (dx,dy), exclusive of both,
+/// appended to @p t's line as flat-index offsets (@p flat maps an (x, y) offset to one).
 /// Exact grid traversal in integer arithmetic. An exact corner crossing steps diagonally and
 /// records the two cells beside the corner in @p t's corner arrays: sight passes a corner
 /// unless both are occupied (a solid diagonal wall drawn as a staircase).
-void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y, DiscTemplate& t) {
+template <typename Flat>
+void traceRay(int dx, int dy, Flat flat, DiscTemplate& t) {
   const int ax = std::abs(dx);
   const int ay = std::abs(dy);
   const int sx = dx > 0 ? 1 : -1;
@@ -59,10 +56,8 @@ void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y, 
     const bool step_x = kx <= ax && (ky > ay || tx <= ty);
     const bool step_y = ky <= ay && (kx > ax || ty <= tx);
     if (step_x && step_y) {
-      t.corner_x.push_back(x + sx);
-      t.corner_y.push_back(y);
-      t.corner_x2.push_back(x);
-      t.corner_y2.push_back(y + sy);
+      t.corner_off.push_back(flat(x + sx, y));
+      t.corner_off2.push_back(flat(x, y + sy));
     }
     if (step_x) {
       x += sx;
@@ -72,10 +67,7 @@ void traceRay(int dx, int dy, std::vector<int>& out_x, std::vector<int>& out_y, 
       y += sy;
       ++ky;
     }
-    if (x != dx || y != dy) {
-      out_x.push_back(x);
-      out_y.push_back(y);
-    }
+    if (x != dx || y != dy) t.ray_off.push_back(flat(x, y));
   }
 }
 
@@ -83,6 +75,7 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells, int width
   auto t = std::make_shared<DiscTemplate>();
   const int r = static_cast<int>(std::floor(radius_cells));
   const double r2 = radius_cells * radius_cells;
+  const auto flat = [width](int x, int y) { return static_cast<std::ptrdiff_t>(y) * width + x; };
   t->r = r;
   for (int dy = -r; dy <= r; ++dy) {
     t->row_first.push_back(static_cast<int>(t->dx.size()));
@@ -90,22 +83,16 @@ std::shared_ptr<const DiscTemplate> buildTemplate(double radius_cells, int width
       if (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy > r2) continue;
       t->dx.push_back(dx);
       t->dy.push_back(dy);
-      t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
-      t->corner_begin.push_back(static_cast<int>(t->corner_x.size()));
-      traceRay(dx, dy, t->ray_x, t->ray_y, *t);
+      t->ray_begin.push_back(static_cast<int>(t->ray_off.size()));
+      t->corner_begin.push_back(static_cast<int>(t->corner_off.size()));
+      traceRay(dx, dy, flat, *t);
     }
   }
-  t->ray_begin.push_back(static_cast<int>(t->ray_x.size()));
-  t->corner_begin.push_back(static_cast<int>(t->corner_x.size()));
+  t->ray_begin.push_back(static_cast<int>(t->ray_off.size()));
+  t->corner_begin.push_back(static_cast<int>(t->corner_off.size()));
   for (int row = 0; row <= 2 * r; ++row) {
     const int end = row < 2 * r ? t->row_first[row + 1] : static_cast<int>(t->dx.size());
     t->row_half.push_back((end - t->row_first[row] - 1) / 2);  // dx = -half .. half
-  }
-  const auto flat = [width](int x, int y) { return static_cast<std::ptrdiff_t>(y) * width + x; };
-  for (std::size_t r = 0; r < t->ray_x.size(); ++r) t->ray_off.push_back(flat(t->ray_x[r], t->ray_y[r]));
-  for (std::size_t c = 0; c < t->corner_x.size(); ++c) {
-    t->corner_off.push_back(flat(t->corner_x[c], t->corner_y[c]));
-    t->corner_off2.push_back(flat(t->corner_x2[c], t->corner_y2[c]));
   }
   return t;
 }
