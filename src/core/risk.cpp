@@ -9,6 +9,16 @@
 
 namespace bodyguards {
 
+namespace {
+
+Mask knownFreeMask(const GridView& grid) {
+  Mask out(grid.size(), 0);
+  for (std::size_t i = 0; i < grid.size(); ++i) out[i] = grid.isFree(i) ? 1 : 0;
+  return out;
+}
+
+}  // namespace
+
 void RiskZoneConfig::validate() const {
   if (!(risk_range > 0.0) || !std::isfinite(risk_range)) {
     throw CoreError("risk_range: must be a positive finite distance [m]");
@@ -72,8 +82,7 @@ std::vector<Cell> sampleBoundary(const GridView& grid, const RiskZoneConfig& con
 
 Mask potentialRiskZones(const GridView& grid, const RiskZoneConfig& config) {
   const std::vector<Cell> samples = sampleBoundary(grid, config);
-  Mask known_free(grid.size(), 0);
-  for (std::size_t i = 0; i < grid.size(); ++i) known_free[i] = grid.isFree(i) ? 1 : 0;
+  const Mask known_free = knownFreeMask(grid);
   Mask out(grid.size(), 0);
   addLosDiscs(grid, samples, config.risk_range, out, MaskView{known_free.data()});
   return out;
@@ -117,8 +126,8 @@ Mask pocketZones(const GridView& filled, const GridView& sight, double risk_rang
   }
   Mask out(filled.size(), 0);
   if (pockets.empty()) return out;
-  addLosDiscs(sight, pockets, risk_range, out);  // the pockets' risk regions
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = filled.isFree(i) ? out[i] : 0;  // Z_h is known free space
+  const Mask known_free = knownFreeMask(filled);  // Z_h is known free space
+  addLosDiscs(sight, pockets, risk_range, out, MaskView{known_free.data()});  // the pockets' risk regions
   return out;
 }
 
