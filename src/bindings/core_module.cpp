@@ -174,13 +174,7 @@ PYBIND11_MODULE(_core, m) {
       py::gil_scoped_release release;
       p = simplifyPath(g.view, cells, cfg, b);
     }
-    std::vector<double> flat;
-    for (const Point2& q : p.points) {
-      flat.push_back(q.x);
-      flat.push_back(q.y);
-    }
-    const auto n = static_cast<py::ssize_t>(p.points.size());
-    return py::make_tuple(adopt(std::move(flat), {n, 2}, py::dtype::of<double>()), p.length);
+    return py::make_tuple(pointsArray(p.points), p.length);
   }, py::arg("grid"), py::arg("cells"), py::arg("traversal") = Traversal::KnownFree,
      py::arg("shortcut_attempts") = 32, py::arg("seed") = 1, py::arg("blocked") = py::none(),
      "(points (M, 2) [m], length [m]).");
@@ -200,26 +194,14 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("grow_tree", [](const PyGrid& g, double rx, double ry, const py::handle& samples_obj, int max_nodes,
                         double step, Traversal t, const py::object& blocked) {
-    py::array a = checkedArray(samples_obj, "samples");
-    auto arr = a.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
-    if (arr.ndim() != 2 || arr.shape(1) != 2) throw CoreError("samples: expected shape (N, 2) of [x, y] points [m]");
-    std::vector<Point2> samples;
-    samples.reserve(static_cast<std::size_t>(arr.shape(0)));
-    for (py::ssize_t i = 0; i < arr.shape(0); ++i) samples.push_back({arr.at(i, 0), arr.at(i, 1)});
+    const std::vector<Point2> samples = pointsArg(samples_obj, "samples");
     const MaskView b = maskArg(g, blocked, "blocked");
     std::vector<Point2> nodes;
     {
       py::gil_scoped_release release;
       nodes = growTree(g.view, {rx, ry}, samples, max_nodes, step, t, b);
     }
-    std::vector<double> flat;
-    flat.reserve(2 * nodes.size());
-    for (const Point2& q : nodes) {
-      flat.push_back(q.x);
-      flat.push_back(q.y);
-    }
-    const auto n = static_cast<py::ssize_t>(nodes.size());
-    return adopt(std::move(flat), {n, 2}, py::dtype::of<double>());
+    return pointsArray(nodes);
   }, py::arg("grid"), py::arg("root_x"), py::arg("root_y"), py::arg("samples"), py::arg("max_nodes"),
      py::arg("step"), py::arg("traversal") = Traversal::KnownFree, py::arg("blocked") = py::none(),
      "Tree nodes (M, 2) [m] grown from the root through the samples, without the root.");

@@ -72,6 +72,28 @@ py::array cellsArray(const std::vector<Cell>& cells) {
                py::dtype::of<std::int32_t>());
 }
 
+py::array pointsArray(const std::vector<Point2>& points) {
+  std::vector<double> flat;
+  flat.reserve(points.size() * 2);
+  for (const Point2& q : points) {
+    flat.push_back(q.x);
+    flat.push_back(q.y);
+  }
+  return adopt(std::move(flat), {static_cast<py::ssize_t>(points.size()), 2}, py::dtype::of<double>());
+}
+
+std::vector<Point2> pointsArg(const py::handle& obj, const char* name) {
+  py::array a = checkedArray(obj, name);
+  auto arr = a.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+  if (arr.ndim() != 2 || arr.shape(1) != 2) {
+    throw CoreError(std::string(name) + ": expected shape (N, 2) of [x, y] points [m]");
+  }
+  std::vector<Point2> points;
+  points.reserve(static_cast<std::size_t>(arr.shape(0)));
+  for (py::ssize_t i = 0; i < arr.shape(0); ++i) points.push_back({arr.at(i, 0), arr.at(i, 1)});
+  return points;
+}
+
 std::vector<Cell> cellsArg(const py::handle& obj, const char* name) {
   py::array a = checkedArray(obj, name);
   if (a.dtype().kind() != 'i' && a.dtype().kind() != 'u') {

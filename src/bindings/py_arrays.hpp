@@ -51,6 +51,12 @@ py::array adoptMask(Mask&& m, const GridView& g);
 /// @brief Cells as an (N, 2) int32 array of [x, y].
 py::array cellsArray(const std::vector<Cell>& cells);
 
+/// @brief World points as an (N, 2) float64 array of [x, y] [m].
+py::array pointsArray(const std::vector<Point2>& points);
+
+/// @brief Reads an (N, 2) array of [x, y] world points [m], as float64.
+std::vector<Point2> pointsArg(const py::handle& obj, const char* name);
+
 /// @brief Reads an (N, 2) integer array of [x, y] cells.
 std::vector<Cell> cellsArg(const py::handle& obj, const char* name);
 

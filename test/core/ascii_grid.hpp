@@ -2,6 +2,7 @@
 // Tiny grids for tests, written as text: '.' free, '#' occupied, '?' unknown.
 // The first string is row 0 (the row at the map origin).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,20 @@ struct AsciiGrid {
     }
   }
   GridView view() const { return GridView(cells.data(), width, height, resolution); }
+};
+
+/// A tiny seeded generator (linear congruential) for random test grids: the same seed gives
+/// the same numbers on every platform, unlike the standard distributions.
+class Lcg {
+ public:
+  explicit Lcg(std::uint32_t seed) : state_(seed) {}
+  std::uint32_t operator()() {
+    state_ = state_ * 1664525u + 1013904223u;
+    return state_ >> 8;
+  }
+
+ private:
+  std::uint32_t state_;
 };
 
 inline int countSet(const Mask& m) {

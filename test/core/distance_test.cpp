@@ -209,8 +209,7 @@ TEST(UnknownCost, PrefersTheLongerWayThroughKnownSpaceWhenUnknownCostsMore) {
 
 TEST(UnknownCost, MatchesAPlainDijkstraOnRandomGrids) {
   // A reference Dijkstra with a priority queue over the same moves and costs.
-  std::uint32_t seed = 7;
-  auto next = [&seed] { seed = seed * 1664525u + 1013904223u; return seed >> 8; };
+  bodyguards::test::Lcg next(7);
   for (int trial = 0; trial < 20; ++trial) {
     const int w = 17, h = 13;
     std::vector<std::string> rows(h, std::string(w, '.'));

@@ -64,11 +64,7 @@ std::vector<std::int8_t> plainFill(const GridView& v, std::size_t max_cells, std
 
 TEST(Holes, FillsExactlyTheSmallComponentsOfRandomMaps) {
   // Long unknown rows are taken as large without a flood; the result must not change.
-  std::uint32_t seed = 11;
-  const auto next = [&seed]() {
-    seed = seed * 1664525u + 1013904223u;
-    return seed >> 8;
-  };
+  bodyguards::test::Lcg next(11);
   for (int trial = 0; trial < 60; ++trial) {
     const int w = 5 + static_cast<int>(next() % 40);
     const int h = 5 + static_cast<int>(next() % 40);

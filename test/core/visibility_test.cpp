@@ -230,11 +230,7 @@ TEST(LosDisc, TheSameRoomSeesTheSameInGridsOfEveryWidth) {
 TEST(LosDiscs, AddsTheSameCellsAsOneDiscAtATime) {
   // Random rooms, radii and centres (some near the border): the union of addLosDiscs()
   // restricted to free cells equals addLosDisc() called centre by centre.
-  std::uint32_t seed = 7;
-  const auto next = [&seed]() {
-    seed = seed * 1664525u + 1013904223u;
-    return seed >> 8;
-  };
+  bodyguards::test::Lcg next(7);
   for (int trial = 0; trial < 40; ++trial) {
     const int w = 10 + static_cast<int>(next() % 40);
     const int h = 10 + static_cast<int>(next() % 40);
