@@ -43,10 +43,11 @@ def test_bad_arguments_are_rejected(values, level):
         bootstrap_mean_interval(values, level)
 
 
-def _row(method, seed, reach, status="reached", stall=0.0, rules=None, dist=12.0):
+def _row(method, seed, reach, status="reached", stall=0.0, rules=None, dist=12.0, back=1.0):
     return {"world": WORLD, "method": method, "robots": 1, "seed": seed, "overrides": None, "status": status,
             "safety_violations": 0, "find_time_s": reach - 5, "reach_time_s": reach if status == "reached" else None,
-            "operator_distance_m": dist, "shortest_safe_path_m": 10.0, "longest_stall_s": stall,
+            "operator_distance_m": dist, "shortest_safe_path_m": 10.0, "operator_backtrack_m": back,
+            "longest_stall_s": stall,
             "return_events_by_rule": json.dumps(rules or {})}
 
 
@@ -56,16 +57,16 @@ def test_the_statistics_table_pairs_seeds_and_counts_stalls_and_rules():
         _row("bodyguards", 0, 100, rules={"optimisation": 3, "contact": 1}),
         _row("bodyguards", 1, 110, rules={"optimisation": 1}),
         _row("bodyguards", 2, 120, stall=STALL_S + 1, rules={"news": 1, "contact": 1}),
-        _row("etc", 0, 130, rules={"news": 2}), _row("etc", 1, 150, dist=15.0),
+        _row("etc", 0, 130, rules={"news": 2}), _row("etc", 1, 150, dist=15.0, back=4.0),
         _row("etc", 2, 0, status="timeout", stall=3000.0),
     ]
     lines = statistics_markdown(rows, specs).splitlines()
     cells = {row[2]: row[3:] for row in ([c.strip() for c in line.strip("|").split("|")] for line in lines[4:6])}
-    # Runs, Success, Viol., mean, median, delta, stall rate, dist ratio, find, returns by optimisation
-    assert cells["Ours"] == ["3", "3/3", "0.0", "110", "110", "--", "33%", "1.20", "105", "57% of 7"]
+    # Runs, Success, Viol., mean, median, delta, stall rate, dist ratio, backtrack, find, returns by optimisation
+    assert cells["Ours"] == ["3", "3/3", "0.0", "110", "110", "--", "33%", "1.20", "1", "105", "57% of 7"]
     assert cells["ETC"][:5] == ["3", "2/3", "0.0", "140", "140"]
     assert cells["ETC"][5] == "+35 [+30, +40] (2)"  # seeds 0 and 1: +30 and +40
-    assert cells["ETC"][6:] == ["33%", "1.35", "135", "0% of 2"]
+    assert cells["ETC"][6:] == ["33%", "1.35", "2", "135", "0% of 2"]  # backtrack: (1 + 4) / 2, reached runs
 
 
 def test_table1_runs_every_method_of_the_table_by_default():

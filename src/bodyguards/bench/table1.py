@@ -138,7 +138,7 @@ def statistics_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSp
     teams = sorted({spec.robots for spec in specs})
     header = ["World", "Robots", "Method", "Runs", "Success", "Viol.", "Reach mean (s)", "Reach median (s)",
               f"Δ reach vs {DISPLAY_NAMES[REFERENCE_METHOD]} [95 % CI] (pairs)", "Stall rate",
-              "Op. dist. / shortest", "Find mean (s)", "Returns by optimisation"]
+              "Op. dist. / shortest", "Op. backtrack (m)", "Find mean (s)", "Returns by optimisation"]
     lines = ["## Paired statistics", "", "| " + " | ".join(header) + " |",
              "|" + "|".join(["---"] * 3 + ["---:"] * (len(header) - 3)) + "|"]
     for world in worlds:
@@ -151,6 +151,7 @@ def statistics_markdown(rows: Sequence[Mapping[str, Any]], specs: Sequence[RunSp
     lines += ["", f"Δ: mean over seeds both reached of (method - {DISPLAY_NAMES[REFERENCE_METHOD]}) reach time, "
               "percentile bootstrap 95 % interval; negative is faster than "
               f"{DISPLAY_NAMES[REFERENCE_METHOD]}. Stall: the operator stood still over {STALL_S:.0f} s at once. "
+              "Op. backtrack: how far the operator walked away from the goal (`operator_backtrack_m`). "
               "Returns by optimisation: return events the return optimisation sent a robot to, of all "
               "return events (the rest: other rules, or robots that came by). A run ends at its first safety "
               "violation: its stalls, returns and violations count up to it."]
@@ -164,7 +165,7 @@ def _reach_by_seed(rows: Sequence[Mapping[str, Any]]) -> Dict[int, float]:
 
 def _statistics_cells(rows: Sequence[Mapping[str, Any]], method: str, reference: Mapping[int, float]) -> List[str]:
     if not rows:
-        return ["0"] + ["--"] * 9
+        return ["0"] + ["--"] * 10
     good = [row for row in rows if is_success(row)]
     reach = [float(row["reach_time_s"]) for row in good if row.get("reach_time_s") is not None]
     violations = statistics.fmean(float(row.get("safety_violations") or 0) for row in rows)
@@ -172,6 +173,8 @@ def _statistics_cells(rows: Sequence[Mapping[str, Any]], method: str, reference:
     stalls = sum(1 for row in rows if _number(row.get("longest_stall_s")) > STALL_S)
     ratios = [_number(row.get("operator_distance_m")) / _number(row.get("shortest_safe_path_m")) for row in good
               if _number(row.get("shortest_safe_path_m")) > 0]
+    backtracks = [_number(row.get("operator_backtrack_m")) for row in good
+                  if row.get("operator_backtrack_m") is not None]
     finds = [_number(row.get("find_time_s")) for row in good if row.get("find_time_s") is not None]
     by_rule = [_rules(row.get("return_events_by_rule")) for row in rows]
     total = sum(sum(rules.values()) for rules in by_rule)
@@ -181,6 +184,7 @@ def _statistics_cells(rows: Sequence[Mapping[str, Any]], method: str, reference:
         _fmt(statistics.fmean(reach) if reach else None, 0), _fmt(statistics.median(reach) if reach else None, 0),
         "--" if difference is None else f"{difference.format()} ({difference.pairs})",
         f"{stalls / len(rows):.0%}", _fmt(statistics.fmean(ratios) if ratios else None, 2),
+        _fmt(statistics.fmean(backtracks) if backtracks else None, 0),
         _fmt(statistics.fmean(finds) if finds else None, 0),
         f"{optimised / total:.0%} of {total}" if total else "--",
     ]

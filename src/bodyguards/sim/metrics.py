@@ -8,6 +8,7 @@ from typing import Dict
 
 import numpy as np
 
+from bodyguards import core
 from bodyguards.sim.engine import Simulation
 
 
@@ -16,6 +17,25 @@ def _percentiles(samples) -> Dict[str, float]:
         return {"p50": 0.0, "p95": 0.0, "calls": 0}
     a = np.asarray(samples)
     return {"p50": float(np.percentile(a, 50)), "p95": float(np.percentile(a, 95)), "calls": int(a.size)}
+
+
+def operator_backtrack(sim: Simulation) -> float:
+    """How far the operator walked away from the goal [m]: the sum of the rises of its true safe
+    distance to the goal (the ground truth's geodesic outside every true risk region) from one
+    trajectory cell to the next.
+
+    Walking ``W`` metres from a start ``D`` metres from the goal with backtrack ``B`` leaves
+    ``W - D - 2 B`` for detours that never led away (bends, grid rounding). Trajectory points
+    in cells with no safe way to the goal are skipped.
+    """
+    field = core.distance_field(sim.truth, sim.params.goal, blocked=sim.safety.risk_mask)
+    points = np.array([(x, y) for _, x, y in sim.operator.trajectory], dtype=np.float64).reshape(-1, 2)
+    cells = np.floor((points - np.asarray(sim.truth.origin)) / sim.truth.resolution).astype(np.intp)
+    inside = ((cells >= 0) & (cells < np.array([sim.truth.width, sim.truth.height]))).all(axis=1)
+    d = field[cells[inside, 1], cells[inside, 0]]
+    d = d[np.isfinite(d)]
+    rises = np.diff(d)
+    return float(rises[rises > 0].sum())
 
 
 def summary(sim: Simulation, wall_time_s: float) -> dict:
@@ -38,6 +58,8 @@ def summary(sim: Simulation, wall_time_s: float) -> dict:
         "reach_time_s": sim.reach_time,
         "operator_distance_m": sim.operator.distance,
         "shortest_safe_path_m": shortest if math.isfinite(shortest) else None,
+        # Of operator_distance_m, how far it walked away from the goal (operator_backtrack).
+        "operator_backtrack_m": operator_backtrack(sim),
         # The operator's longest stand-still short of the goal (waiting for news) [s].
         "longest_stall_s": sim.longest_rest,
         "robot_distance_m": [r.distance for r in sim.robots],
@@ -80,6 +102,7 @@ def format_summary(result: dict) -> str:
         ("find time [s]", result["find_time_s"]),
         ("reach time [s]", result["reach_time_s"]),
         ("operator distance [m]", result["operator_distance_m"]),
+        ("of it away from the goal [m]", result["operator_backtrack_m"]),
         ("return / meeting events", f"{result['return_events']} / {result['meeting_events']}"),
         ("explored area [m2]", result["explored_area_m2"]),
         ("explored fraction", f"{result['explored_fraction']:.2f}"),
