@@ -130,6 +130,25 @@ def test_knowledge_grows_to_hold_a_larger_map():
     assert runtime.view.knowledge.cleared[y, x]  # old knowledge kept in place
 
 
+def test_what_the_operator_holds_follows_a_growing_map():
+    # Found by the Stage rostest: a SLAM map grew after an exchange, and the robot's record of
+    # what the operator holds kept the old shape, so every return optimisation failed on it.
+    operator = AgentRuntime("operator", PARAMS, BodyGuardsStrategy(), frame="robot_0/map")  # one frame
+    operator.set_pose((0.5, 0.5))
+    runtime = robot()
+    first = runtime.outgoing(1.5)
+    operator.receive(first, 1.5)
+    runtime.receive(operator.outgoing(1.6), 1.6)
+    held = runtime.view.shared_view
+    assert held is not None and held.shape == runtime.view.knowledge.grid.shape
+    runtime.own_map(core.GridMap(np.zeros((5, 14), np.int8), 1.0, (-2.0, 0.0)), 2.0)
+    grid = runtime.view.knowledge.grid
+    assert runtime.view.shared_view.shape == grid.shape and runtime.view.shared_view.origin == grid.origin
+    x, y = grid.cell_of((0.5, 0.5))
+    assert runtime.view.shared_view.data[y, x] == held.data[held.cell_of((0.5, 0.5))[::-1]]  # kept in place
+    assert runtime.plan(2.5) is not None  # the return optimisation runs on the grown map
+
+
 def test_a_map_that_has_not_reached_the_goal_yet_still_holds_it():
     runtime = AgentRuntime("robot_0", PARAMS, BodyGuardsStrategy(), frame="robot_0/map")
     runtime.set_pose((0.5, 0.5))

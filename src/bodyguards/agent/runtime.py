@@ -165,10 +165,18 @@ class AgentRuntime:
         if grown.same_as(current):
             return
         self.view.knowledge = reframe_knowledge(self.view.knowledge, grown)
+
+        def follow(grid: core.GridMap) -> core.GridMap:
+            data = warp(grid.data, GridGeometry.of(grid), Pose2D(), grown, core.UNKNOWN)
+            return core.GridMap(data, grown.resolution, grown.origin, grid.occupied_threshold)
+
+        # What the operator holds and the strategies' cached views follow the map: a robot that
+        # took a record of the old shape for the operator's map could not plan a return with it.
+        if self.view.shared_view is not None:
+            self.view.shared_view = follow(self.view.shared_view)
         for key, value in list(self.view.memory.items()):
-            if isinstance(value, core.GridMap):  # strategies' cached views follow the map
-                data = warp(value.data, GridGeometry.of(value), Pose2D(), grown, core.UNKNOWN)
-                self.view.memory[key] = core.GridMap(data, grown.resolution, grown.origin, value.occupied_threshold)
+            if isinstance(value, core.GridMap):
+                self.view.memory[key] = follow(value)
 
     def _goal_box(self, resolution: float) -> GridGeometry:
         """A cell's square centred on the goal: a map holding it holds the goal's cell."""
