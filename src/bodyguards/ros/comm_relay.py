@@ -289,14 +289,15 @@ class CommRelay:
         rospy.logdebug("comm_relay: %s packet %d %s -> %s%s", "delivered" if delivered else "dropped", packet.seq,
                        packet.sender, receiver, "" if delivered else f" ({reason})")
         self.pub_deliveries.publish(self._link_msg(packet.sender, receiver, delivered, link, t, reason))
-        if self.log is not None:
-            record = {"t": round(t, 3), "seq": packet.seq, "sender": packet.sender, "receiver": receiver,
-                      "delivered": delivered, "reason": reason,
-                      "distance_m": None if math.isnan(link.distance) else round(link.distance, 3),
-                      "line_of_sight": link.line_of_sight,
-                      "quality": None if math.isnan(link.quality) else link.quality}
-            self.log.write(json.dumps(record) + "\n")
-            self.log.flush()
+        record = {"t": round(t, 3), "seq": packet.seq, "sender": packet.sender, "receiver": receiver,
+                  "delivered": delivered, "reason": reason,
+                  "distance_m": None if math.isnan(link.distance) else round(link.distance, 3),
+                  "line_of_sight": link.line_of_sight,
+                  "quality": None if math.isnan(link.quality) else link.quality}
+        with self.lock:  # a packet's callback may still run while shutdown closes the log
+            if self.log is not None:
+                self.log.write(json.dumps(record) + "\n")
+                self.log.flush()
 
     def _count(self, t: float, **more: int) -> None:
         """Adds to the running totals and publishes them (``comm/counts``)."""
@@ -349,8 +350,10 @@ class CommRelay:
         rospy.loginfo("comm_relay: %(delivered)d delivered, %(dropped)d dropped (%(lost)d lost), "
                       "%(malformed)d malformed",
                       self.counts)
-        if self.log is not None:
-            self.log.close()
+        with self.lock:
+            if self.log is not None:
+                self.log.close()
+                self.log = None
 
 
 def main() -> int:
