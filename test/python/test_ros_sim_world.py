@@ -67,6 +67,26 @@ def test_a_goal_is_reached_at_the_robot_speed_along_free_cells_only():
     assert robot.distance >= math.dist(positions[0], goal) - 1e-6
 
 
+@pytest.mark.parametrize("goal", [(4.3, 2.9), (7.7, 3.1)])
+def test_a_goal_at_an_odd_angle_is_driven_straight_not_up_a_staircase(goal):
+    # move_base's route is pulled taut like a navigation stack's smoothed plan: raw A* goes in
+    # 8 directions, and the base turned on the spot at every stair of it.
+    w = world()
+    robot = w.sim.robots[0]
+    w.set_goal(0, goal)
+    route = w.navigation[0].path
+    assert len(route) <= 3
+    start = robot.view.position
+    ended, still, before = [], 0, start
+    while not ended and w.sim.t < 120:
+        ended = w.step()
+        still += not ended and math.dist(before, robot.view.position) < 1e-9  # the last step only ends it
+        before = robot.view.position
+    assert ended and ended[0][1].status == "succeeded"
+    assert still == 0
+    assert w.sim.t <= math.dist(start, goal) / w.sim.params.robot_speed + 2 * w.sim.config.dt
+
+
 def test_a_goal_inside_a_wall_or_off_the_map_is_aborted():
     w = world()
     truth = w.sim.truth

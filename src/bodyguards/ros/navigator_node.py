@@ -154,6 +154,8 @@ class NavigatorNode:
                 self.guard.set_map(raw)
         out = convert.grid_msg(inflated, frame, msg.header.stamp.to_sec())
         out.header.stamp = msg.header.stamp
+        if rospy.is_shutdown():
+            return  # a map that came in as the node shuts down: its topic may be closed already
         self.pub_inflated.publish(out)
 
     def on_simple_goal(self, msg: PoseStamped) -> None:

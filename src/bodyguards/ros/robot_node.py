@@ -234,6 +234,9 @@ class RobotNode:
         with self.lock:
             if pose is not None:
                 self.runtime.set_pose((pose.x, pose.y))
+            # move_base's answers first: a goal reached or given up on is planned past in this
+            # tick, as the embedded simulator's robot drives on within its step (not a tick later).
+            self._outcomes()
             self.runtime.plan(t)
             self._drive()
             self._publish(t)
