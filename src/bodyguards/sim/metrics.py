@@ -25,8 +25,10 @@ def operator_backtrack(sim: Simulation) -> float:
     trajectory cell to the next.
 
     Walking ``W`` metres from a start ``D`` metres from the goal with backtrack ``B`` leaves
-    ``W - D - 2 B`` for detours that never led away (bends, grid rounding). Trajectory points
-    in cells with no safe way to the goal are skipped.
+    ``W - D - 2 B`` for detours that never led away (bends, grid rounding). ``B`` itself holds
+    a little rounding too: the 8-connected field can rise by a few centimetres from one cell to
+    the next of a straight walk towards the goal at an angle. Trajectory points in cells with no
+    safe way to the goal are skipped.
     """
     field = core.distance_field(sim.truth, sim.params.goal, blocked=sim.safety.risk_mask)
     points = np.array([(x, y) for _, x, y in sim.operator.trajectory], dtype=np.float64).reshape(-1, 2)
