@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import threading
-import traceback
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +26,7 @@ from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.planning_times import TimingOutbox
 from bodyguards.msg import InfoPacket, PlanningTimes
 from bodyguards.ros import convert, markers, params
+from bodyguards.ros.agent_tick import agent_tick
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.ros.mending import mend_subscriptions
@@ -149,13 +149,8 @@ class OperatorNode:
                 self.tablet.heard(now, packet)
 
     def tick(self, event=None) -> None:
-        """One turn: plan when due, publish, send."""
-        t = rospy.get_time()
-        try:
-            self._tick(t)
-        except Exception:  # the operator's screen must keep running
-            rospy.logerr("operator: error in the planning loop:\n%s", traceback.format_exc())
-        self.pub_tick.publish(Time(rospy.Time.from_sec(t)))  # done with this tick
+        """One turn: plan when due, publish, send (the operator's screen keeps running)."""
+        agent_tick("operator", self._tick, self.pub_tick)
 
     def _tick(self, t: float) -> None:
         with self.lock:

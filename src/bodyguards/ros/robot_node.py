@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import threading
-import traceback
 from collections import deque
 from dataclasses import dataclass
 from typing import Optional
@@ -33,6 +32,7 @@ from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.planning_times import TimingOutbox
 from bodyguards.msg import AdversaryArray, InfoPacket, PlanningTimes, RobotPlan
 from bodyguards.ros import convert, markers, params
+from bodyguards.ros.agent_tick import agent_tick
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
 from bodyguards.ros.mending import mend_subscriptions
@@ -222,12 +222,7 @@ class RobotNode:
     # ---- the loop -----------------------------------------------------------------------
     def tick(self, event=None) -> None:
         """One turn of ``alg:online``: pose, plan, drive, publish, send."""
-        t = rospy.get_time()
-        try:
-            self._tick(t)
-        except Exception:  # keep the robot planning: one bad turn must not stop the node
-            rospy.logerr("%s: error in the planning loop:\n%s", self.p.name, traceback.format_exc())
-        self.pub_tick.publish(Time(rospy.Time.from_sec(t)))  # done with this tick
+        agent_tick(self.p.name, self._tick, self.pub_tick)
 
     def _tick(self, t: float) -> None:
         pose = params.lookup(self.buffer, self.p.map_frame, self.p.base_frame)
