@@ -18,6 +18,8 @@ import math
 import sys
 from pathlib import Path
 
+from graph_launches import seed_range  # the sibling tool's --seeds, in this script's folder
+
 from bodyguards import core
 from bodyguards.bench.runs import world_path
 from bodyguards.sim.config import SimConfig
@@ -29,14 +31,6 @@ from bodyguards.world.mission import load_mission
 
 LOOK_AHEAD_M = 2.0  # how far the pooled plan is followed [m]
 RISE_M = 0.05  # a step's rise of the true distance that counts [m]
-
-
-def seeds_of(text: str) -> list:
-    """``"0-3"`` or ``"0,2,5"`` as a list of seeds."""
-    if "-" in text:
-        first, last = text.split("-", 1)
-        return list(range(int(first), int(last) + 1))
-    return [int(s) for s in text.split(",")]
 
 
 def point_along(start, path, length):
@@ -99,17 +93,16 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="cave", help="world name in worlds/ or a mission YAML")
     parser.add_argument("--robots", type=int, default=2)
-    parser.add_argument("--seeds", default="0-3", help="e.g. 0-3 or 0,2,5")
+    parser.add_argument("--seeds", type=seed_range, default=seed_range("0-3"), help="e.g. 0-3 or 0,2,5")
     parser.add_argument("--method", default="bodyguards", choices=sorted(METHODS))
     args = parser.parse_args(argv)
     try:
         mission = load_mission(world_path(args.mission))
-        seeds = seeds_of(args.seeds)
     except (OSError, ValueError) as error:
         print(f"backtrack_causes: {error}", file=sys.stderr)
         return 2
     total = {"known": 0.0, "unknown": 0.0}
-    for seed in seeds:
+    for seed in args.seeds:
         row = one_mission(mission, args.method, args.robots, seed)
         total["known"] += row["known"]
         total["unknown"] += row["unknown"]
