@@ -261,6 +261,14 @@ def simplify_path(
         grid._grid, cells, traversal.value, int(shortcut_attempts), int(seed), blocked))
 
 
+def shortcut_waypoints(grid: GridMap, path: Path, traversal: Traversal = Traversal.KNOWN_FREE) -> tuple[Point, ...]:
+    """``path``'s waypoints shortcut by :func:`simplify_path` (as they are when it has two cells or fewer)."""
+    if len(path.cells) <= 2:
+        return path.waypoints
+    points, _ = simplify_path(grid, path.cells, traversal)
+    return as_points(points)
+
+
 def segment_passable(
     grid: GridMap,
     a: Point,

@@ -254,10 +254,7 @@ class SimWorld:
         # Pulled taut, as a navigation stack's smoothed global plan: the 8-direction staircase
         # of raw A* made the base turn on the spot at every stair (a quarter of the graph's
         # robots' time stood still, against an eighth in the embedded simulator).
-        corners = path.waypoints
-        if len(path.cells) > 2:
-            points, _ = core.simplify_path(own, path.cells, core.Traversal.UNKNOWN_FREE)
-            corners = core.as_points(points)
+        corners = core.shortcut_waypoints(own, path, core.Traversal.UNKNOWN_FREE)
         # Ends exactly on the goal. A moving robot is rarely at its cell's centre: it goes on
         # from where it is when it can, instead of stepping back to the centre first.
         waypoints = (*corners[:-1], nav.goal)

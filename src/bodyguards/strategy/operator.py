@@ -165,11 +165,7 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
     path = core.astar(safe, position, target)
     if not path.found:
         return OperatorPlan((), position, math.inf, False)
-    if params.simplify and len(path.cells) > 2:
-        points, _ = core.simplify_path(safe, path.cells)
-        waypoints = core.as_points(points)
-    else:
-        waypoints = path.waypoints
+    waypoints = core.shortcut_waypoints(safe, path) if params.simplify else path.waypoints
     # The path starts at the centre of the operator's cell: only legs between checked points
     # are walked (the leg from the exact position into the next cell might clip a corner).
     return OperatorPlan(waypoints, target, estimate, to_goal)
