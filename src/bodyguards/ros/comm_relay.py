@@ -289,6 +289,8 @@ class CommRelay:
         rospy.logdebug("comm_relay: %s packet %d %s -> %s%s", "delivered" if delivered else "dropped", packet.seq,
                        packet.sender, receiver, "" if delivered else f" ({reason})")
         self.pub_deliveries.publish(self._link_msg(packet.sender, receiver, delivered, link, t, reason))
+        if self.log is None:
+            return  # no delivery log asked for (or closed at shutdown)
         record = {"t": round(t, 3), "seq": packet.seq, "sender": packet.sender, "receiver": receiver,
                   "delivered": delivered, "reason": reason,
                   "distance_m": None if math.isnan(link.distance) else round(link.distance, 3),
