@@ -10,7 +10,7 @@ import pytest
 
 from bodyguards.field.link import FieldLink, LinkConfig
 from bodyguards.field.quality import QualityConfig
-from bodyguards.field.wire import Frame, seal
+from bodyguards.field.wire import Frame, datagram, seal
 
 KEY = b"mission-key-0123456789"
 CONFIG = LinkConfig(quality=QualityConfig(heartbeat_period=0.1, window=1.0), ack_timeout=0.3, retries=2)
@@ -128,3 +128,61 @@ def test_frames_with_another_key_from_outside_the_mission_or_too_large_are_count
         assert rejected["auth"] >= 2 and rejected["sender"] >= 1
     finally:
         intruder.close(0)
+
+
+def test_heartbeats_go_by_udp_and_forged_replayed_or_other_datagrams_are_refused(pair):
+    links, _, b_at = pair
+    _run(links, 0.5)
+    operator = links["b"]
+    heard = operator.counts.frames_received["heartbeat"]
+    assert heard >= 3 and operator.counts.frames_received.get("map", 0) == 0
+    assert links["a"].counts.bytes_sent["heartbeat"] > 0
+    host, port = b_at[len("tcp://"):].rsplit(":", 1)
+    session = links["a"].session
+    beat = Frame("heartbeat", "robot_0", "operator", 10**6, 0.0, {"echo": None, "held": 0.0, "session": session})
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as intruder:
+        to = (host, int(port))
+        intruder.sendto(datagram(seal(beat, b"w" * 32)), to)  # another key
+        intruder.sendto(datagram(seal(Frame("heartbeat", "robot_9", "operator", 1, 0.0), KEY)), to)  # not ours
+        intruder.sendto(datagram(seal(Frame("map", "robot_0", "operator", 10**6, 0.0, {"session": session}), KEY)),
+                        to)  # a map by UDP
+        intruder.sendto(b"\x00\x00\x00\x09BGF1", to)
+        replayed = datagram(seal(Frame("heartbeat", "robot_0", "operator", 1, 0.0,
+                                       {"echo": None, "held": 0.0, "session": session}), KEY))
+        intruder.sendto(replayed, to)  # an old seq of this session: not heard again
+        time.sleep(0.1)
+        before = operator.counts.frames_received["heartbeat"]
+        operator.poll(0.05)
+    rejected = operator.counts.rejected
+    assert rejected["auth"] == 1 and rejected["sender"] == 1 and rejected["malformed"] == 2, rejected
+    assert operator.counts.frames_received["heartbeat"] == before  # the replay is not heard again
+    assert operator.session and operator._sessions["robot_0"] == session  # nothing forged took a new session
+
+
+def test_quality_reads_the_heartbeats_that_arrive_not_a_stalled_stream(pair):
+    """By UDP each heartbeat stands alone: the peer's every other heartbeat lost reads 0.5,
+    where over TCP one lost segment would hold back all that follow it."""
+    links, _, _ = pair
+    _run(links, 1.2)
+    beacon = links["a"]._beacon
+    send, sent = beacon.send, []
+
+    def every_other(peer, data):
+        sent.append(data)
+        return send(peer, data) if len(sent) % 2 else True  # the radio loses every second one, unnoticed
+
+    beacon.send = every_other
+    _run(links, 2.0)
+    assert 0.35 <= links["b"].link_quality("robot_0") <= 0.65
+    assert links["a"].link_quality("operator") >= 0.8  # the other way loses nothing
+
+
+def test_a_heartbeat_port_taken_or_a_peer_that_does_not_resolve_is_a_clear_error():
+    at = f"tcp://127.0.0.1:{_port()}"
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", int(at.rsplit(":", 1)[1])))
+        with pytest.raises(ValueError, match=r"heartbeats' UDP port 127\.0\.0\.1"):
+            FieldLink("robot_0", at, {"operator": f"tcp://127.0.0.1:{_port()}"}, KEY, CONFIG)
+    with pytest.raises(ValueError, match=r"peers: operator: cannot resolve 'no-such-host\.invalid'"):
+        FieldLink("robot_0", f"tcp://127.0.0.1:{_port()}", {"operator": "tcp://no-such-host.invalid:7400"}, KEY,
+                  CONFIG)

@@ -2,12 +2,15 @@
 packets, is cut, and comes back. Each end measures its link and gets it back by itself.
 
 The loss comes from nftables (``numgen random``), which works where ``tc netem`` does not: this
-machine's kernel has no netem ("Specified qdisc kind is unknown"), so no delay is added. ZeroMQ runs
-over TCP, which resends what is lost: 30 % random loss delays heartbeats but does not lose them,
-so the quality stays high while the round trip grows; a cut link loses everything, and the
-quality falls to 0 within a window. Needs ``ip`` and ``nft`` (tools/system_packages.sh
-installs them; missing, the tests fail) and root; where network namespaces cannot be made (not
-root, or a sandbox that forbids them) the tests are skipped with the reason printed (``pytest -rs``).
+machine's kernel has no netem ("Specified qdisc kind is unknown"), so no delay is added. Packets
+are dropped as they arrive (the input hook), so the sender learns nothing, as over a radio (a
+drop on the output hook fails the send, and TCP resends at once). Heartbeats go by UDP, so under
+30 % random loss the quality reads what the radio delivers, about 0.7; the data (latest-only
+messages over ZeroMQ's TCP) still gets through, late. A cut link loses everything: the quality
+falls to 0 within a window and no data comes; back, both come back by themselves. Needs ``ip``
+and ``nft`` (tools/system_packages.sh installs them; missing, the tests fail) and root; where
+network namespaces cannot be made (not root, or a sandbox that forbids them) the tests are
+skipped with the reason printed (``pytest -rs``).
 Every namespace and link it made is removed, also on failure.
 """
 
@@ -24,13 +27,16 @@ import pytest
 
 LOSS = 0.3
 WINDOW_S = 1.0
-# A link that holds reads at least this: heartbeats every 0.1 s, ten to a window; on a loaded
-# machine the probes themselves send some late. A cut link reads below 0.1.
+HEARTBEAT_S = 0.05  # twenty to a window: the lossy phase's mean quality is over about 100 heartbeats
+# A link that holds reads at least this; on a loaded machine the probes themselves send some late.
+# A cut link reads below 0.1.
 HOLDS = 0.7
+# A link losing LOSS reads 1 - LOSS, within this (about three standard deviations of the mean
+# over the lossy phase's heartbeats, each lost at random).
+LOSS_READ_WITHIN = 0.15
 # [s] a clean start (both ends start up and connect), then loss, a cut, the link back.
 CLEAN_S, LOSSY_S, CUT_S, RESTORED_S = 4.0, 5.0, 4.0, 6.0
-# After the link is back: TCP's next try at the connection ZeroMQ keeps making (at most a second
-# apart), then a window to fill with heartbeats again.
+# After the link is back: a window to fill with heartbeats again, with room for a loaded machine.
 RECOVERY_S = 2 * WINDOW_S + 1.0
 
 
@@ -43,12 +49,13 @@ def _nft(ns: str, rules: str) -> None:
 
 
 def _drop(ns: str, dev: str, percent: int) -> None:
-    """``dev`` in ``ns`` loses ``percent`` % of what it sends from now on (nftables)."""
-    _nft(ns, "flush chain inet bg out")
+    """``dev`` in ``ns`` loses ``percent`` % of what arrives on it from now on (nftables, on input:
+    the sender learns nothing, as over a radio)."""
+    _nft(ns, "flush chain inet bg in")
     if percent >= 100:
-        _nft(ns, f"add rule inet bg out oifname {dev} drop")
+        _nft(ns, f"add rule inet bg in iifname {dev} drop")
     elif percent > 0:
-        _nft(ns, f"add rule inet bg out oifname {dev} numgen random mod 100 < {percent} drop")
+        _nft(ns, f"add rule inet bg in iifname {dev} numgen random mod 100 < {percent} drop")
 
 
 def _netns_or_reason() -> str:
@@ -82,7 +89,7 @@ def two_hosts():
             _ip("link", "set", dev, "netns", ns)
             _ip("-n", ns, "addr", "add", f"{addr}/24", "dev", dev)
             _ip("-n", ns, "link", "set", dev, "up")
-            _nft(ns, "add table inet bg; add chain inet bg out { type filter hook output priority 0; }")
+            _nft(ns, "add table inet bg; add chain inet bg in { type filter hook input priority 0; }")
         yield hosts
     finally:
         for ns, _, _ in hosts:
@@ -94,7 +101,8 @@ def test_each_end_measures_its_link_through_loss_and_a_cut_and_gets_it_back(two_
     (a, va, a_ip), (b, vb, b_ip) = two_hosts
     env = {**os.environ, "BODYGUARDS_LINK_KEY": "test-mission-key-0123"}
     seconds = CLEAN_S + LOSSY_S + CUT_S + RESTORED_S
-    common = ["--seconds", f"{seconds - 1:g}", "--heartbeat", "0.1", "--window", f"{WINDOW_S:g}", "--report", "0.25"]
+    common = ["--seconds", f"{seconds - 1:g}", "--heartbeat", f"{HEARTBEAT_S:g}", "--window", f"{WINDOW_S:g}",
+              "--report", "0.25"]
     t0 = time.monotonic()
     ends = [subprocess.Popen(["ip", "netns", "exec", ns, sys.executable, "-m", "bodyguards.field.probe", "--me", me,
                               "--bind", f"tcp://{here}:7400", "--peer", f"{peer}=tcp://{there}:7400", *common],
@@ -115,19 +123,25 @@ def test_each_end_measures_its_link_through_loss_and_a_cut_and_gets_it_back(two_
         lines = [json.loads(line) for line in out.splitlines()]
         at = [(r["t"] - t0, r) for r in lines]
 
-        def during(lo, hi, at=at):
-            return [r["quality"] for t, r in at if lo <= t <= hi]
+        def during(lo, hi, what="quality", at=at):
+            return [r[what] for t, r in at if lo <= t <= hi]
 
         clean = during(CLEAN_S - 0.8, CLEAN_S)
         assert clean and min(clean) >= HOLDS, clean
-        lossy = during(CLEAN_S + 0.5, CLEAN_S + LOSSY_S - 0.1)
-        assert lossy and sum(lossy) / len(lossy) >= HOLDS - 0.1, lossy  # TCP resends what is lost: late, not gone
+        lossy = during(CLEAN_S + WINDOW_S, CLEAN_S + LOSSY_S - 0.1)
+        assert lossy and abs(sum(lossy) / len(lossy) - (1 - LOSS)) <= LOSS_READ_WITHIN, lossy
+        data_ages = during(CLEAN_S + 0.5, CLEAN_S + LOSSY_S, "data_age_s")
+        assert min(data_ages) < 0.5, data_ages  # TCP resends what is lost: the data comes, late
         cut_at = CLEAN_S + LOSSY_S
         cut = during(cut_at + WINDOW_S + 0.8, cut_at + CUT_S)  # the rules take a moment on a loaded machine
         assert cut and max(cut) < 0.1, cut
+        data_ages = during(cut_at + 1.0, cut_at + CUT_S, "data_age_s")
+        assert data_ages and min(data_ages) >= 0.8, data_ages  # nothing comes through a cut
         back = during(cut_at + CUT_S + RECOVERY_S, seconds)
-        assert back and sum(back) / len(back) >= HOLDS, back  # connected again by itself, no restart
-        assert lines[-1]["final"] and lines[-1]["rejected"] == {} and lines[-1]["rtt_s"] < 0.2
+        assert back and sum(back) / len(back) >= HOLDS, back  # heard again by itself, no restart
+        # ... and ZeroMQ made a new connection by itself: the data flows again.
+        assert lines[-1]["final"] and lines[-1]["data_age_s"] < 1.0, lines[-1]
+        assert lines[-1]["rejected"] == {} and lines[-1]["rtt_s"] < 0.2
 
 
 def test_the_radio_opens_and_closes_the_link_from_eq_com_on_the_ground_truth(two_hosts):
@@ -163,8 +177,10 @@ def test_the_radio_opens_and_closes_the_link_from_eq_com_on_the_ground_truth(two
     assert radio.changes == 3
     for end, (out, err) in zip(ends, outputs):
         assert end.returncode == 0, err
-        at = [(r["t"] - t0, r["quality"]) for r in map(json.loads, out.splitlines())]
+        lines = [json.loads(line) for line in out.splitlines()]
+        at = [(r["t"] - t0, r["quality"]) for r in lines]
         assert min(q for t, q in at if 3.0 <= t <= 4.0) >= HOLDS
         assert max(q for t, q in at if 4.0 + WINDOW_S + 0.8 <= t <= 8.0) < 0.1
         back = [q for t, q in at if t >= 8.0 + RECOVERY_S]
         assert back and sum(back) / len(back) >= HOLDS, back
+        assert lines[-1]["data_age_s"] < 1.0, lines[-1]  # the data flows again, over a new connection

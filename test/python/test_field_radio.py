@@ -24,11 +24,11 @@ def test_pairs_out_of_range_or_sight_are_blocked():
                                                                            ("robot_0", "robot_1"))}
 
 
-def test_a_host_drops_what_it_sends_to_blocked_peers_and_loses_a_share_of_the_rest():
+def test_a_host_drops_what_arrives_from_blocked_peers_and_loses_a_share_of_the_rest():
     blocked = {frozenset(("operator", "robot_1"))}
     script = ruleset("operator", ADDRESSES, blocked, 0.2)
-    assert "ip daddr 10.0.0.3 drop" in script
-    assert "ip daddr 10.0.0.2 numgen random mod 100 < 20 drop" in script
+    assert "hook input" in script and "ip saddr 10.0.0.3 drop" in script  # dropped as it arrives, as over a radio
+    assert "ip saddr 10.0.0.2 numgen random mod 100 < 20 drop" in script
     assert "10.0.0.1" not in script  # never itself
     assert "drop" not in ruleset("robot_0", ADDRESSES, blocked, 0.0)
     with pytest.raises(ValueError, match="loss"):

@@ -2,7 +2,17 @@
 
 import pytest
 
-from bodyguards.field.wire import MAX_FRAME_BYTES, Frame, WireError, check_key, open_frame, seal
+from bodyguards.field.wire import (
+    MAX_DATAGRAM_BYTES,
+    MAX_FRAME_BYTES,
+    Frame,
+    WireError,
+    check_key,
+    datagram,
+    datagram_parts,
+    open_frame,
+    seal,
+)
 
 KEY = b"k" * 32
 AGENTS = {"operator", "robot_0", "robot_1"}
@@ -65,3 +75,16 @@ def test_the_key_must_be_long_enough_to_be_a_secret():
     with pytest.raises(ValueError, match="16 bytes"):
         check_key(b"short")
     assert check_key(KEY) == KEY
+
+
+def test_a_heartbeat_datagram_opens_as_it_was_sent_and_a_cut_or_padded_one_is_malformed():
+    frame, parts = _parts(kind="heartbeat", header={"echo": None, "held": 0.0}, body=b"")
+    data = datagram(parts)
+    assert open_frame(datagram_parts(data), KEY, AGENTS, "operator") == frame
+    for broken in (data[:-3], data + b"\x00", data[:2], b"\xff\xff\xff\xff" + data[4:]):
+        with pytest.raises(WireError) as err:
+            datagram_parts(broken)
+        assert err.value.reason == "malformed"
+    with pytest.raises(WireError) as err:
+        datagram_parts(b"\x00" * (MAX_DATAGRAM_BYTES + 1))
+    assert err.value.reason == "size"

@@ -16,6 +16,10 @@ them again after any outage, without a restart on either side. Nothing queues wi
 Every frame is sealed with the mission's key (:mod:`bodyguards.field.wire`); frames that do not
 open are counted by reason and dropped. Heartbeats give each link its quality and round trip
 (:mod:`bodyguards.field.quality`); maps go as deltas (:mod:`bodyguards.field.deltas`).
+Heartbeats go as UDP datagrams (:mod:`bodyguards.field.beacon`), sealed like every frame, so the
+quality reads what the radio delivers: over TCP, under 30 % random loss, a link that still
+delivered most of what was sent read 0 for seconds at a time (TCP's stalls, on the namespace
+test bed).
 """
 
 from __future__ import annotations
@@ -29,9 +33,21 @@ from typing import Callable, Dict, List, Mapping, Optional, Tuple
 import numpy as np
 import zmq
 
+from bodyguards.field.beacon import Beacon
 from bodyguards.field.deltas import DeltaReceiver, DeltaSender, Encoded, NeedFullMapError
 from bodyguards.field.quality import LinkQuality, QualityConfig
-from bodyguards.field.wire import MAX_FRAME_BYTES, Frame, WireError, check_key, frame_bytes, open_frame, seal
+from bodyguards.field.wire import (
+    MAX_DATAGRAM_BYTES,
+    MAX_FRAME_BYTES,
+    Frame,
+    WireError,
+    check_key,
+    datagram,
+    datagram_parts,
+    frame_bytes,
+    open_frame,
+    seal,
+)
 
 
 @dataclass(frozen=True)
@@ -45,7 +61,8 @@ class LinkConfig:
         send_hwm: frames ZeroMQ may hold towards one peer.
         max_frame_bytes: the size bound of a frame, both ways.
         dead_after: [s] without any traffic before ZeroMQ drops a connection and makes a new one
-            (its own heartbeats, every third of this): after an outage TCP's retransmissions back
+            (its own heartbeats, every third of this), and the longest a connection attempt waits
+            for its answer: after an outage TCP's retransmissions (and a connection's SYNs) back
             off for tens of seconds, a new connection does not wait for them.
     """
 
@@ -129,6 +146,11 @@ class FieldLink:
         self._router.setsockopt(zmq.RCVHWM, 4 * config.send_hwm * max(1, len(peers)))
         self._router.bind(address)
         self.address = self._router.getsockopt_string(zmq.LAST_ENDPOINT)
+        try:
+            self._beacon = Beacon(self.address, peers)
+        except ValueError:
+            self._router.close(0)
+            raise
         self._dealers: Dict[str, zmq.Socket] = {}
         for name, peer_address in peers.items():
             dealer = self._context.socket(zmq.DEALER)
@@ -136,13 +158,16 @@ class FieldLink:
             for option, value in ((zmq.LINGER, 0), (zmq.IMMEDIATE, 1), (zmq.SNDHWM, config.send_hwm),
                                   (zmq.RECONNECT_IVL, 100), (zmq.RECONNECT_IVL_MAX, 1000),
                                   (zmq.HEARTBEAT_IVL, dead_ms // 3), (zmq.HEARTBEAT_TIMEOUT, dead_ms),
-                                  (zmq.HEARTBEAT_TTL, dead_ms)):
+                                  (zmq.HEARTBEAT_TTL, dead_ms), (zmq.CONNECT_TIMEOUT, dead_ms)):
                 dealer.setsockopt(option, value)
             dealer.setsockopt(zmq.IDENTITY, me.encode())
             dealer.connect(peer_address)
             self._dealers[name] = dealer
         self._poller = zmq.Poller()
         self._poller.register(self._router, zmq.POLLIN)
+        self._poller.register(self._beacon.fileno(), zmq.POLLIN)
+        self._beats: Counter = Counter()  # heartbeats sent to each peer, the datagrams' own seq
+        self._beats_seen: Dict[str, int] = {}  # the latest heartbeat seq heard from each peer
         self.quality: Dict[str, LinkQuality] = {name: LinkQuality(config.quality) for name in peers}
         self._seq: Counter = Counter()
         self._next_heartbeat = -float("inf")
@@ -175,6 +200,17 @@ class FieldLink:
         self.counts.frames_sent[kind] += 1
         return True
 
+    def _send_heartbeat(self, receiver: str, header: Dict) -> None:
+        self._beats[receiver] += 1
+        frame = Frame("heartbeat", self.me, receiver, self._beats[receiver], self.clock(),
+                      {**header, "session": self.session})
+        data = datagram(seal(frame, self.key))
+        if not self._beacon.send(receiver, data):
+            self.counts.not_sent["heartbeat"] += 1
+            return
+        self.counts.bytes_sent["heartbeat"] += len(data)
+        self.counts.frames_sent["heartbeat"] += 1
+
     def send_latest(self, receiver: str, topic: str, body: bytes, header: Optional[Dict] = None) -> None:
         """Sends what supersedes the previous message of ``topic`` (a pose, a plan); if it cannot
         go now, only the newest is kept and tried again at each :meth:`tick`."""
@@ -206,7 +242,7 @@ class FieldLink:
             self._next_heartbeat = max(self._next_heartbeat + period, now)
             for name, quality in self.quality.items():
                 echo, held = quality.echo(now)
-                self._send(name, "heartbeat", {"echo": echo, "held": held})
+                self._send_heartbeat(name, {"echo": echo, "held": held})
         for key, pending in list(self._pending.items()):
             if now - pending.sent_at < self.config.ack_timeout:
                 continue
@@ -225,8 +261,15 @@ class FieldLink:
         """Frames that arrived within ``timeout`` [s], opened and handled; what the agent must take."""
         out: List[Received] = []
         wait_ms = int(timeout * 1000)
-        while dict(self._poller.poll(wait_ms)).get(self._router):
+        while True:
+            ready = dict(self._poller.poll(wait_ms))
             wait_ms = 0
+            if self._beacon.fileno() in ready:
+                self._take_datagram()
+            if self._router not in ready:
+                if ready:
+                    continue
+                return out
             parts = self._router.recv_multipart(zmq.NOBLOCK)
             identity, parts = parts[0], parts[1:]
             try:
@@ -247,12 +290,33 @@ class FieldLink:
             received = self._handle(frame)
             if received is not None:
                 out.append(received)
-        return out
+
+    def _take_datagram(self) -> None:
+        """One heartbeat datagram: opened like a frame; anything else by UDP is refused."""
+        data = self._beacon.receive(MAX_DATAGRAM_BYTES)
+        if data is None:
+            return
+        try:
+            frame = open_frame(datagram_parts(data), self.key, self.agents, self.me, MAX_DATAGRAM_BYTES)
+            if frame.kind != "heartbeat":
+                raise WireError(f"a {frame.kind!r} frame by UDP, where only heartbeats go", "malformed")
+        except WireError as err:
+            self.counts.rejected[err.reason] += 1
+            return
+        session = frame.header.get("session")
+        if session != self._sessions.get(frame.sender):
+            self._restarted(frame.sender, session)
+        if frame.seq <= self._beats_seen.get(frame.sender, 0):
+            return  # late (overtaken on the way), a duplicate or a replay
+        self._beats_seen[frame.sender] = frame.seq
+        self.counts.bytes_received["heartbeat"] += len(data)
+        self.counts.frames_received["heartbeat"] += 1
+        self._handle(frame)
 
     def _restarted(self, peer: str, session) -> None:
         """``peer`` speaks in a new session: it (re)started and holds none of our maps, nor we its."""
         self._sessions[peer] = session
-        self._seen[peer] = 0
+        self._seen[peer] = self._beats_seen[peer] = 0
         self._senders[peer].lost_track()
         self._receivers[peer].lost_track()
         self._pending = {k: v for k, v in self._pending.items() if k[0] != peer}
@@ -309,3 +373,5 @@ class FieldLink:
         for dealer in self._dealers.values():
             dealer.close(0)
         self._router.close(0)
+        self._beacon.close()
+

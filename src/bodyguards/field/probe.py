@@ -3,9 +3,11 @@
     BODYGUARDS_LINK_KEY=... python -m bodyguards.field.probe --me robot_0 --bind tcp://10.0.0.1:7400 \\
         --peer operator=tcp://10.0.0.2:7400 [--seconds 10] [--heartbeat 0.1] [--window 2] [--report 0.5]
 
-Runs the endpoint (heartbeats only) for ``--seconds``; every ``--report`` seconds, and at the
-end, prints one JSON line per peer: the monotonic time, quality over the last window, round-trip
-time [s], frames and bytes received, refusals by reason (the last lines have ``"final": true``).
+Runs the endpoint for ``--seconds``: heartbeats (by UDP) and, every ``--heartbeat``, a latest-only
+message to each peer (by TCP, the path maps and packets take). Every ``--report`` seconds, and at
+the end, prints one JSON line per peer: the monotonic time, quality over the last window,
+round-trip time [s], how long ago the peer's latest message came (``data_age_s``; null before the
+first), frames and bytes received, refusals by reason (the last lines have ``"final": true``).
 The key comes from the environment, never from the command line (where ``ps`` shows it).
 """
 
@@ -16,6 +18,7 @@ import json
 import os
 import sys
 import time
+from typing import Dict
 
 from bodyguards.field.link import FieldLink, LinkConfig
 from bodyguards.field.quality import QualityConfig
@@ -30,10 +33,12 @@ def _peer(text: str):
     return name, address
 
 
-def _report(link: FieldLink, me: str, final: bool) -> None:
+def _report(link: FieldLink, me: str, data_at: Dict[str, float], final: bool) -> None:
+    now = time.monotonic()
     for peer in link.peers:
-        print(json.dumps({"t": time.monotonic(), "me": me, "peer": peer, "quality": link.link_quality(peer),
+        print(json.dumps({"t": now, "me": me, "peer": peer, "quality": link.link_quality(peer),
                           "rtt_s": link.quality[peer].rtt,
+                          "data_age_s": now - data_at[peer] if peer in data_at else None,
                           "frames_received": sum(link.counts.frames_received.values()),
                           "bytes_received": sum(link.counts.bytes_received.values()),
                           "rejected": dict(link.counts.rejected), "final": final}), flush=True)
@@ -59,13 +64,20 @@ def main(argv=None) -> int:
     try:
         end = time.monotonic() + args.seconds
         next_report = time.monotonic() + args.report if args.report > 0 else end
+        next_data = time.monotonic()
+        data_at: Dict[str, float] = {}
         while time.monotonic() < end:
+            if time.monotonic() >= next_data:
+                next_data += args.heartbeat
+                for peer in link.peers:
+                    link.send_latest(peer, "probe", b"")
             link.tick()
-            link.poll(0.01)
+            for received in link.poll(0.01):
+                data_at[received.sender] = time.monotonic()
             if time.monotonic() >= next_report:
                 next_report += args.report
-                _report(link, args.me, final=False)
-        _report(link, args.me, final=True)
+                _report(link, args.me, data_at, final=False)
+        _report(link, args.me, data_at, final=True)
     finally:
         link.close()
     return 0

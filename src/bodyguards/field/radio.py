@@ -4,9 +4,11 @@ to the network between their hosts (Linux network namespaces) as nftables rules.
 Only the emulator and the mission's referee know the true positions; the agents' hosts see
 nothing but a network on which some addresses answer and others do not. :func:`blocked_pairs`
 decides (range and line of sight on the true map, ``agent/comm.py``'s rule), and
-:class:`NftRadio` makes each host drop what it sends to the agents it cannot reach, plus a random
-share ``loss`` of what it sends to the others (nftables' ``numgen``; ``tc netem`` does the same
-where the kernel has it). Rules change only when the set of links changes.
+:class:`NftRadio` makes each host drop what arrives from the agents it cannot reach, plus a random
+share ``loss`` of what arrives from the others (nftables' ``numgen``; ``tc netem`` does the same
+where the kernel has it). Dropped as it arrives, as over a radio, the sender learns nothing: a
+drop as it leaves would fail the send at once, and TCP would resend at once, as no radio lets it.
+Rules change only when the set of links changes.
 """
 
 from __future__ import annotations
@@ -29,17 +31,17 @@ def blocked_pairs(truth: core.GridMap, positions: Mapping[str, core.Point], comm
 
 
 def ruleset(me: str, addresses: Mapping[str, str], blocked: Iterable[Pair], loss: float) -> str:
-    """The nftables script that host ``me`` runs: drop to each blocked peer, lose ``loss`` to the rest."""
+    """The nftables script that host ``me`` runs: drop from each blocked peer, lose ``loss`` from the rest."""
     if not 0.0 <= loss < 1.0:
         raise ValueError(f"loss: must be in [0, 1), got {loss}")
-    lines = [f"table inet {TABLE} {{", "  chain out {", "    type filter hook output priority 0; policy accept;"]
+    lines = [f"table inet {TABLE} {{", "  chain heard {", "    type filter hook input priority 0; policy accept;"]
     cut = sorted(peer for pair in blocked if me in pair for peer in pair if peer != me)
     for peer in cut:
-        lines.append(f"    ip daddr {addresses[peer]} drop")
+        lines.append(f"    ip saddr {addresses[peer]} drop")
     percent = round(loss * 100)
     if percent > 0:
         for peer in sorted(set(addresses) - {me} - set(cut)):
-            lines.append(f"    ip daddr {addresses[peer]} numgen random mod 100 < {percent} drop")
+            lines.append(f"    ip saddr {addresses[peer]} numgen random mod 100 < {percent} drop")
     lines += ["  }", "}"]
     return "\n".join(lines) + "\n"
 

@@ -5,6 +5,7 @@ the kind's own fields), a binary body, and an HMAC-SHA256 over the first three. 
 in this order and before anything is parsed: the size bound, the part count and magic, the
 HMAC; then the header's fields and types, the sender (one of the mission's agents, not this
 one) and the receiver. Every refusal is a :class:`WireError` with a ``reason`` for the counts.
+Heartbeats go as UDP datagrams (:func:`datagram`): the same four parts, each after its length.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ KINDS = ("heartbeat", "latest", "map", "ack", "need_full")
 REASONS = ("size", "malformed", "auth", "sender", "receiver")
 MAX_FRAME_BYTES = 4_000_000  # [bytes] a 2000 x 2000 map, whole, with room to spare
 MIN_KEY_BYTES = 16
+MAX_DATAGRAM_BYTES = 1400  # [bytes] a heartbeat, whole, in one unfragmented Ethernet datagram
 
 
 class WireError(ValueError):
@@ -116,3 +118,28 @@ def open_frame(parts: Sequence[bytes], key: bytes, agents: Collection[str], me: 
     if receiver not in ("", me):
         raise WireError(f"receiver {receiver!r}, not {me!r}", "receiver")
     return Frame(kind, sender, receiver, seq, stamp, header, bytes(body))
+
+
+def datagram(parts: Sequence[bytes]) -> bytes:
+    """A sealed frame's parts as one UDP datagram: each part after its length (4 bytes, big-endian)."""
+    return b"".join(len(p).to_bytes(4, "big") + bytes(p) for p in parts)
+
+
+def datagram_parts(data: bytes) -> List[bytes]:
+    """The parts of a datagram made by :func:`datagram`, for :func:`open_frame`.
+
+    Raises:
+        WireError: ``size`` over :data:`MAX_DATAGRAM_BYTES`, ``malformed`` when the lengths do not add up.
+    """
+    if len(data) > MAX_DATAGRAM_BYTES:
+        raise WireError(f"datagram of {len(data)} bytes, over the bound of {MAX_DATAGRAM_BYTES}", "size")
+    parts, at = [], 0
+    while at < len(data) and len(parts) < 4:
+        size = int.from_bytes(data[at:at + 4], "big")
+        if at + 4 + size > len(data):
+            raise WireError(f"datagram: part {len(parts)} of {size} bytes runs past its end", "malformed")
+        parts.append(data[at + 4:at + 4 + size])
+        at += 4 + size
+    if at != len(data):
+        raise WireError(f"datagram: {len(data) - at} bytes after its parts", "malformed")
+    return parts
