@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import socket
 import time
 
@@ -186,3 +187,25 @@ def test_a_heartbeat_port_taken_or_a_peer_that_does_not_resolve_is_a_clear_error
     with pytest.raises(ValueError, match=r"peers: operator: cannot resolve 'no-such-host\.invalid'"):
         FieldLink("robot_0", f"tcp://127.0.0.1:{_port()}", {"operator": "tcp://no-such-host.invalid:7400"}, KEY,
                   CONFIG)
+
+
+def test_a_link_whose_data_comes_but_not_its_heartbeats_says_udp_may_be_blocked():
+    pytest.importorskip("rospy")  # the node module needs it
+    from bodyguards.agent.frames import Pose2D
+    from bodyguards.ros.field_link_node import FieldLinkParams, _why_not
+
+    p = FieldLinkParams("robot_0", "tcp://*:7400", {}, Pose2D(), "robot_0/map", 0.5, 0.05, CONFIG)
+    assert _why_not(0.9, 0.01, 0.2, p) == ""
+    assert _why_not(0.0, math.nan, None, p) == "quality 0.00 below 0.5 (rtt nan s)"
+    assert _why_not(0.0, math.nan, 0.3, p).endswith("its data came 0.3 s ago by TCP: is UDP blocked at its port?")
+    assert "UDP" not in _why_not(0.0, math.nan, 5.0, p)  # no data lately either: out of range
+
+
+def test_data_age_is_the_time_since_the_peers_last_frame_over_tcp(pair):
+    links, _, _ = pair
+    assert links["b"].data_age("robot_0") is None
+    _run(links, 0.3)
+    assert links["b"].data_age("robot_0") is None  # heartbeats alone come by UDP
+    links["a"].send_latest("operator", "pose", b"1")
+    _run(links, 0.5, until=lambda g: bool(g["b"]))
+    assert 0.0 <= links["b"].data_age("robot_0") < 0.5

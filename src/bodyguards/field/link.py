@@ -180,6 +180,7 @@ class FieldLink:
         # holds none of what was exchanged before (its counters start again, its maps are gone).
         self.session = secrets.randbits(62)
         self._sessions: Dict[str, int] = {}
+        self._tcp_heard: Dict[str, float] = {}  # when a frame last came from each peer over TCP
 
     @property
     def peers(self) -> List[str]:
@@ -285,6 +286,7 @@ class FieldLink:
             if frame.seq <= self._seen.get(frame.sender, 0):
                 continue  # a duplicate or a replay
             self._seen[frame.sender] = frame.seq
+            self._tcp_heard[frame.sender] = self.clock()
             self.counts.bytes_received[frame.kind] += frame_bytes(parts)
             self.counts.frames_received[frame.kind] += 1
             received = self._handle(frame)
@@ -367,6 +369,13 @@ class FieldLink:
     def link_quality(self, peer: str) -> float:
         """The link's quality towards ``peer`` now, in [0, 1]."""
         return self.quality[peer].quality(self.clock())
+
+    def data_age(self, peer: str) -> Optional[float]:
+        """[s] since a frame last came from ``peer`` over TCP (the path of maps and packets);
+        None before the first. Heartbeats come by UDP: a link whose quality reads 0 while this
+        stays small has its UDP port blocked somewhere."""
+        heard = self._tcp_heard.get(peer)
+        return None if heard is None else self.clock() - heard
 
     def close(self) -> None:
         """Closes the sockets (nothing lingers)."""

@@ -18,7 +18,6 @@ import json
 import os
 import sys
 import time
-from typing import Dict
 
 from bodyguards.field.link import FieldLink, LinkConfig
 from bodyguards.field.quality import QualityConfig
@@ -33,12 +32,10 @@ def _peer(text: str):
     return name, address
 
 
-def _report(link: FieldLink, me: str, data_at: Dict[str, float], final: bool) -> None:
-    now = time.monotonic()
+def _report(link: FieldLink, me: str, final: bool) -> None:
     for peer in link.peers:
-        print(json.dumps({"t": now, "me": me, "peer": peer, "quality": link.link_quality(peer),
-                          "rtt_s": link.quality[peer].rtt,
-                          "data_age_s": now - data_at[peer] if peer in data_at else None,
+        print(json.dumps({"t": time.monotonic(), "me": me, "peer": peer, "quality": link.link_quality(peer),
+                          "rtt_s": link.quality[peer].rtt, "data_age_s": link.data_age(peer),
                           "frames_received": sum(link.counts.frames_received.values()),
                           "bytes_received": sum(link.counts.bytes_received.values()),
                           "rejected": dict(link.counts.rejected), "final": final}), flush=True)
@@ -65,19 +62,17 @@ def main(argv=None) -> int:
         end = time.monotonic() + args.seconds
         next_report = time.monotonic() + args.report if args.report > 0 else end
         next_data = time.monotonic()
-        data_at: Dict[str, float] = {}
         while time.monotonic() < end:
             if time.monotonic() >= next_data:
                 next_data += args.heartbeat
                 for peer in link.peers:
                     link.send_latest(peer, "probe", b"")
             link.tick()
-            for received in link.poll(0.01):
-                data_at[received.sender] = time.monotonic()
+            link.poll(0.01)
             if time.monotonic() >= next_report:
                 next_report += args.report
-                _report(link, args.me, data_at, final=False)
-        _report(link, args.me, data_at, final=True)
+                _report(link, args.me, final=False)
+        _report(link, args.me, final=True)
     finally:
         link.close()
     return 0

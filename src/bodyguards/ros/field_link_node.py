@@ -20,7 +20,7 @@ import os
 import threading
 import traceback
 from dataclasses import dataclass
-from typing import Dict
+from typing import Dict, Optional
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -185,18 +185,18 @@ class FieldLinkNode:
         """``link_quality`` for every peer and the counts on ``/diagnostics``."""
         now = rospy.Time.now()
         with self.lock:
-            qualities = {peer: (self.link.link_quality(peer), self.link.quality[peer].rtt) for peer in self.link.peers}
+            qualities = {peer: (self.link.link_quality(peer), self.link.quality[peer].rtt, self.link.data_age(peer))
+                         for peer in self.link.peers}
             counts = self.link.counts
             values = [("bytes sent", str(sum(counts.bytes_sent.values()))),
                       ("bytes received", str(sum(counts.bytes_received.values()))),
                       ("maps given up", str(counts.maps_given_up)),
                       *((f"rejected {reason}", str(n)) for reason, n in sorted(counts.rejected.items())),
-                      *((f"quality {peer}", f"{q:.2f}") for peer, (q, _) in sorted(qualities.items()))]
+                      *((f"quality {peer}", f"{q:.2f}") for peer, (q, _, _) in sorted(qualities.items()))]
             rejected = sum(counts.rejected.values())
-        for peer, (quality, rtt) in qualities.items():
+        for peer, (quality, rtt, data_age) in qualities.items():
             msg = LinkState(a=self.p.name, b=peer, connected=quality >= self.p.quality_threshold, distance=math.nan,
-                            quality=quality, reason="" if quality >= self.p.quality_threshold else
-                            f"quality {quality:.2f} below {self.p.quality_threshold:g} (rtt {rtt:.3f} s)")
+                            quality=quality, reason=_why_not(quality, rtt, data_age, self.p))
             msg.header.stamp = now
             self.pub_quality.publish(msg)
         status = DiagnosticStatus(level=DiagnosticStatus.WARN if rejected else DiagnosticStatus.OK,
@@ -206,6 +206,17 @@ class FieldLinkNode:
         diagnostics = DiagnosticArray(status=[status])
         diagnostics.header.stamp = now
         self.pub_diagnostics.publish(diagnostics)
+
+
+def _why_not(quality: float, rtt: float, data_age: Optional[float], p: FieldLinkParams) -> str:
+    """Why ``eq:com`` does not hold on a link ("" when it does)."""
+    if quality >= p.quality_threshold:
+        return ""
+    why = f"quality {quality:.2f} below {p.quality_threshold:g} (rtt {rtt:.3f} s)"
+    if data_age is not None and data_age <= p.link.quality.window:
+        # Its data comes by TCP, its heartbeats by UDP at the same port: one is blocked.
+        why += f"; its data came {data_age:.1f} s ago by TCP: is UDP blocked at its port?"
+    return why
 
 
 def main() -> int:
