@@ -151,13 +151,17 @@ def test_heartbeats_go_by_udp_and_forged_replayed_or_other_datagrams_are_refused
         replayed = datagram(seal(Frame("heartbeat", "robot_0", "operator", 1, 0.0,
                                        {"echo": None, "held": 0.0, "session": session}), KEY))
         intruder.sendto(replayed, to)  # an old seq of this session: not heard again
+        old = datagram(seal(Frame("heartbeat", "robot_0", "operator", 5, 0.0,
+                                  {"echo": None, "held": 0.0, "session": session + 1}), KEY))
+        intruder.sendto(old, to)  # an earlier session's, played back: no restart
         time.sleep(0.1)
         before = operator.counts.frames_received["heartbeat"]
         operator.poll(0.05)
     rejected = operator.counts.rejected
     assert rejected["auth"] == 1 and rejected["sender"] == 1 and rejected["malformed"] == 2, rejected
+    assert rejected["replay"] == 1, rejected
     assert operator.counts.frames_received["heartbeat"] == before  # the replay is not heard again
-    assert operator.session and operator._sessions["robot_0"] == session  # nothing forged took a new session
+    assert operator.session and operator.sessions.current("robot_0") == session  # nothing forged took a new session
 
 
 def test_quality_reads_the_heartbeats_that_arrive_not_a_stalled_stream(pair):

@@ -36,6 +36,7 @@ import zmq
 from bodyguards.field.beacon import Beacon
 from bodyguards.field.deltas import DeltaReceiver, DeltaSender, Encoded, NeedFullMapError
 from bodyguards.field.quality import LinkQuality, QualityConfig
+from bodyguards.field.sessions import NEW, REPLAY, Sessions
 from bodyguards.field.wire import (
     MAX_DATAGRAM_BYTES,
     MAX_FRAME_BYTES,
@@ -114,7 +115,7 @@ class Counts:
     frames_sent: Counter = field(default_factory=Counter)
     frames_received: Counter = field(default_factory=Counter)
     not_sent: Counter = field(default_factory=Counter)  # by kind: the peer not connected, or its queue full
-    rejected: Counter = field(default_factory=Counter)  # by wire reason
+    rejected: Counter = field(default_factory=Counter)  # by wire reason, or "replay" (an old session's)
     maps_given_up: int = 0
 
 
@@ -176,10 +177,8 @@ class FieldLink:
         self._receivers = {name: DeltaReceiver() for name in peers}
         self._pending: Dict[Tuple[str, int], _Pending] = {}  # (receiver, version) -> the exchange
         self._seen: Dict[str, int] = {}  # the latest seq heard from each peer (replays refused)
-        # Each start of an endpoint is a session: a peer heard in a new one has restarted, and
-        # holds none of what was exchanged before (its counters start again, its maps are gone).
-        self.session = secrets.randbits(62)
-        self._sessions: Dict[str, int] = {}
+        self.session = secrets.randbits(62)  # this start's; a peer heard in a new one has restarted
+        self.sessions = Sessions(silence=config.quality.window)
         self._tcp_heard: Dict[str, float] = {}  # when a frame last came from each peer over TCP
 
     @property
@@ -280,9 +279,8 @@ class FieldLink:
             except WireError as err:
                 self.counts.rejected[err.reason] += 1
                 continue
-            session = frame.header.get("session")
-            if session != self._sessions.get(frame.sender):
-                self._restarted(frame.sender, session)
+            if not self._in_session(frame):
+                continue
             if frame.seq <= self._seen.get(frame.sender, 0):
                 continue  # a duplicate or a replay
             self._seen[frame.sender] = frame.seq
@@ -305,9 +303,8 @@ class FieldLink:
         except WireError as err:
             self.counts.rejected[err.reason] += 1
             return
-        session = frame.header.get("session")
-        if session != self._sessions.get(frame.sender):
-            self._restarted(frame.sender, session)
+        if not self._in_session(frame):
+            return
         if frame.seq <= self._beats_seen.get(frame.sender, 0):
             return  # late (overtaken on the way), a duplicate or a replay
         self._beats_seen[frame.sender] = frame.seq
@@ -315,9 +312,19 @@ class FieldLink:
         self.counts.frames_received["heartbeat"] += 1
         self._handle(frame)
 
-    def _restarted(self, peer: str, session) -> None:
+    def _in_session(self, frame: Frame) -> bool:
+        """Whether ``frame`` is of its sender's session (:mod:`bodyguards.field.sessions`), which
+        it may start anew; an old session's frame played back is refused as a ``replay``."""
+        verdict = self.sessions.admit(frame.sender, frame.header.get("session"), frame.stamp, self.clock())
+        if verdict == REPLAY:
+            self.counts.rejected["replay"] += 1
+            return False
+        if verdict == NEW:
+            self._restarted(frame.sender)
+        return True
+
+    def _restarted(self, peer: str) -> None:
         """``peer`` speaks in a new session: it (re)started and holds none of our maps, nor we its."""
-        self._sessions[peer] = session
         self._seen[peer] = self._beats_seen[peer] = 0
         self._senders[peer].lost_track()
         self._receivers[peer].lost_track()
@@ -383,4 +390,3 @@ class FieldLink:
             dealer.close(0)
         self._router.close(0)
         self._beacon.close()
-
