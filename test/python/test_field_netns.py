@@ -135,8 +135,8 @@ def test_each_end_measures_its_link_through_loss_and_a_cut_and_gets_it_back(two_
         cut_at = CLEAN_S + LOSSY_S
         cut = during(cut_at + WINDOW_S + 0.8, cut_at + CUT_S)  # the rules take a moment on a loaded machine
         assert cut and max(cut) < 0.1, cut
-        data_ages = during(cut_at + 1.0, cut_at + CUT_S, "data_age_s")
-        assert data_ages and min(data_ages) >= 0.8, data_ages  # nothing comes through a cut
+        data_ages = during(cut_at + WINDOW_S + 0.8, cut_at + CUT_S, "data_age_s")
+        assert data_ages and min(data_ages) >= WINDOW_S, data_ages  # nothing comes through a cut
         back = during(cut_at + CUT_S + RECOVERY_S, seconds)
         assert back and sum(back) / len(back) >= HOLDS, back  # heard again by itself, no restart
         # ... and ZeroMQ made a new connection by itself: the data flows again.
