@@ -27,15 +27,15 @@ import pytest
 
 LOSS = 0.3
 WINDOW_S = 1.0
-HEARTBEAT_S = 0.05  # twenty to a window: the lossy phase's mean quality is over about 100 heartbeats
+HEARTBEAT_S = 0.05  # twenty to a window: the lossy phase's mean quality is over about 150 heartbeats
 # A link that holds reads at least this; on a loaded machine the probes themselves send some late.
 # A cut link reads below 0.1.
 HOLDS = 0.7
-# A link losing LOSS reads 1 - LOSS, within this (about three standard deviations of the mean
+# A link losing LOSS reads 1 - LOSS, within this (about four standard deviations of the mean
 # over the lossy phase's heartbeats, each lost at random).
 LOSS_READ_WITHIN = 0.15
 # [s] a clean start (both ends start up and connect), then loss, a cut, the link back.
-CLEAN_S, LOSSY_S, CUT_S, RESTORED_S = 4.0, 5.0, 4.0, 6.0
+CLEAN_S, LOSSY_S, CUT_S, RESTORED_S = 4.0, 8.0, 4.0, 6.0
 # After the link is back: a window to fill with heartbeats again, with room for a loaded machine.
 RECOVERY_S = 2 * WINDOW_S + 1.0
 
