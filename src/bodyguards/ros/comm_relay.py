@@ -40,7 +40,7 @@ from bodyguards.graph.briefing import resolve_mission
 from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
 from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, RelayFaults, SimulatedLinks
 from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, LinkState
-from bodyguards.ros import convert, markers, params
+from bodyguards.ros import convert, markers, params, shutdown
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter
 from bodyguards.ros.mending import mend_subscriptions
@@ -171,7 +171,7 @@ class CommRelay:
             topic = p.outbox.format(name=name)
             rospy.Subscriber(topic, InfoPacket, self.on_packet, callback_args=(name, topic), queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "comm_relay", p.diagnostics_period)
-        self.timer = rospy.Timer(rospy.Duration(p.link_period), self.tick)
+        self.timer = shutdown.timer(p.link_period, self.tick)
         rospy.loginfo("comm_relay: %s mode, agents %s, delivering to %s%s%s", p.mode, ", ".join(p.agents),
                       ", ".join(p.receivers),
                       f", comm range {self.simulated.comm_range:g} m" if self.simulated else

@@ -15,7 +15,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from bodyguards.agent.packets import PacketError
 from bodyguards.graph.limits import DiagnosticSummary, RejectCounter, reason_of
-from bodyguards.ros import convert
+from bodyguards.ros import convert, shutdown
 
 TOPIC = "/diagnostics"
 _LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
@@ -44,7 +44,7 @@ class DiagnosticsReporter:
         self.name = f"{rospy.get_name().lstrip('/')}: packets"
         self.hardware_id = hardware_id
         self.pub = rospy.Publisher(TOPIC, DiagnosticArray, queue_size=4)
-        self.timer = rospy.Timer(rospy.Duration(period), self.publish)
+        self.timer = shutdown.timer(period, self.publish)
 
     def publish(self, event=None) -> None:
         """One report."""

@@ -32,7 +32,7 @@ from bodyguards.field.link import FieldLink, LinkConfig
 from bodyguards.field.packet_codec import map_layers, map_version_of, packet_document, packet_of_document
 from bodyguards.field.quality import QualityConfig
 from bodyguards.msg import InfoPacket, LinkState
-from bodyguards.ros import convert, params
+from bodyguards.ros import convert, params, shutdown
 from bodyguards.ros.mending import mend_subscriptions
 
 KEY_ENV = "BODYGUARDS_LINK_KEY"
@@ -112,7 +112,7 @@ class FieldLinkNode:
         self.pub_quality = rospy.Publisher("link_quality", LinkState, queue_size=16)
         self.pub_diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=4)
         rospy.Subscriber("packets_out", InfoPacket, self.on_packet, queue_size=4)
-        self.timer = rospy.Timer(rospy.Duration(1.0), self.report)
+        self.timer = shutdown.timer(1.0, self.report)
         rospy.on_shutdown(self.link.close)
         rospy.loginfo("field_link: %s at %s, peers %s", p.name, self.link.address,
                       ", ".join(f"{k} {v}" for k, v in sorted(p.peers.items())))

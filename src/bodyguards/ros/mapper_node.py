@@ -26,7 +26,7 @@ from nav_msgs.srv import GetMap, GetMapResponse
 from sensor_msgs.msg import LaserScan
 
 from bodyguards.platform.log_odds_mapper import LogOddsMapper, MapperConfig
-from bodyguards.ros import convert, params
+from bodyguards.ros import convert, params, shutdown
 from bodyguards.ros.convert import caller
 from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.platform_util import lookup_pose
@@ -100,7 +100,7 @@ class MapperNode:
         self.service = rospy.Service("dynamic_map", GetMap, self.on_get_map)
         self.sub = rospy.Subscriber("base_scan", LaserScan, self.on_scan, queue_size=1)
         period = p.map_update_interval if p.map_update_interval > 0 else 0.05
-        self.timer = rospy.Timer(rospy.Duration(period), lambda _event: self.publish())
+        self.timer = shutdown.timer(period, lambda _event: self.publish())
         rospy.loginfo("mapper_node: %s in %s at %g m/cell (origin %.3f, %.3f), map every %g s",
                       self.sub.resolved_name, p.map_frame, p.config.resolution, *self.mapper.origin,
                       p.map_update_interval)

@@ -40,6 +40,7 @@ from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.platform_util import compose, lookup_pose
+from bodyguards.ros.shutdown import shutting_down, start_move_base_server
 from bodyguards.srv import PlanPath, PlanPathRequest
 
 Point = Tuple[float, float]
@@ -128,7 +129,7 @@ class NavigatorNode:
         self.sub_map = rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, execute_cb=self.execute,
                                                    auto_start=False)
-        self.server.start()
+        start_move_base_server(self.server)
         self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         self.sub_simple = rospy.Subscriber("move_base_simple/goal", PoseStamped, self.on_simple_goal, queue_size=1)
         rospy.loginfo("navigator: %s in %s, footprint inflation %.2f m, planner %s", self.server.action_server.ns,
@@ -154,7 +155,7 @@ class NavigatorNode:
                 self.guard.set_map(raw)
         out = convert.grid_msg(inflated, frame, msg.header.stamp.to_sec())
         out.header.stamp = msg.header.stamp
-        if rospy.is_shutdown():
+        if shutting_down():
             return  # a map that came in as the node shuts down: its topic may be closed already
         self.pub_inflated.publish(out)
 

@@ -16,6 +16,7 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from bodyguards import core
 from bodyguards.graph.sim_world import Navigation, SimWorld
 from bodyguards.ros import convert
+from bodyguards.ros.shutdown import start_move_base_server
 
 ToWorld = Callable[[str, core.Point], Optional[core.Point]]
 Ended = Tuple[int, int, Navigation]  # robot index, goal sequence number, how it ended
@@ -41,7 +42,7 @@ class MoveBaseServers:
             server = actionlib.SimpleActionServer(f"/{name}/move_base", MoveBaseAction, auto_start=False)
             server.register_goal_callback(lambda i=i: self.on_goal(i))
             server.register_preempt_callback(lambda i=i: self.on_preempt(i))
-            server.start()
+            start_move_base_server(server)
             self.servers.append(server)
 
     # ---- actionlib's threads --------------------------------------------------------------
