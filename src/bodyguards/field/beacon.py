@@ -37,12 +37,14 @@ class Beacon:
         self._socket = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self._socket.bind((host, port))
-            self._to: Dict[str, tuple] = {name: self._resolve(name, address) for name, address in peers.items()}
-        except (OSError, ValueError) as err:
+        except OSError as err:
             self._socket.close()
-            if isinstance(err, ValueError):
-                raise
             raise ValueError(f"address: cannot bind the heartbeats' UDP port {host}:{port} ({err.strerror})") from None
+        try:
+            self._to: Dict[str, tuple] = {name: self._resolve(name, address) for name, address in peers.items()}
+        except ValueError:
+            self._socket.close()
+            raise
         self._socket.setblocking(False)
 
     def _resolve(self, name: str, address: str) -> tuple:

@@ -279,14 +279,9 @@ class FieldLink:
             except WireError as err:
                 self.counts.rejected[err.reason] += 1
                 continue
-            if not self._in_session(frame):
+            if not self._admit(frame, self._seen, frame_bytes(parts)):
                 continue
-            if frame.seq <= self._seen.get(frame.sender, 0):
-                continue  # a duplicate or a replay
-            self._seen[frame.sender] = frame.seq
             self._tcp_heard[frame.sender] = self.clock()
-            self.counts.bytes_received[frame.kind] += frame_bytes(parts)
-            self.counts.frames_received[frame.kind] += 1
             received = self._handle(frame)
             if received is not None:
                 out.append(received)
@@ -303,14 +298,20 @@ class FieldLink:
         except WireError as err:
             self.counts.rejected[err.reason] += 1
             return
+        if self._admit(frame, self._beats_seen, len(data)):
+            self._handle(frame)
+
+    def _admit(self, frame: Frame, seen: Dict[str, int], size: int) -> bool:
+        """Whether an opened ``frame`` of ``size`` bytes is taken (and counted): of its sender's
+        session, and later than the last one its channel brought (``seen``: TCP's or UDP's seq)."""
         if not self._in_session(frame):
-            return
-        if frame.seq <= self._beats_seen.get(frame.sender, 0):
-            return  # late (overtaken on the way), a duplicate or a replay
-        self._beats_seen[frame.sender] = frame.seq
-        self.counts.bytes_received["heartbeat"] += len(data)
-        self.counts.frames_received["heartbeat"] += 1
-        self._handle(frame)
+            return False
+        if frame.seq <= seen.get(frame.sender, 0):
+            return False  # a duplicate, a replay, or (by UDP) overtaken on the way
+        seen[frame.sender] = frame.seq
+        self.counts.bytes_received[frame.kind] += size
+        self.counts.frames_received[frame.kind] += 1
+        return True
 
     def _in_session(self, frame: Frame) -> bool:
         """Whether ``frame`` is of its sender's session (:mod:`bodyguards.field.sessions`), which

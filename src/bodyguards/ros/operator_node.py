@@ -25,7 +25,7 @@ from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
 from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.planning_times import TimingOutbox
 from bodyguards.msg import InfoPacket, PlanningTimes
-from bodyguards.ros import convert, markers, params
+from bodyguards.ros import convert, markers, params, shutdown
 from bodyguards.ros.agent_tick import agent_tick
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
@@ -101,7 +101,7 @@ class OperatorNode:
         rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, "operator", p.diagnostics_period)
         self.pub_tick = rospy.Publisher("tick", Time, queue_size=4)  # sim_node's lockstep
-        self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
+        self.timer = shutdown.timer(p.tick, self.tick)
         rospy.loginfo("operator: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.method, p.map_frame,
                       *local.goal)
 

@@ -31,7 +31,7 @@ from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
 from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.planning_times import TimingOutbox
 from bodyguards.msg import AdversaryArray, InfoPacket, PlanningTimes, RobotPlan
-from bodyguards.ros import convert, markers, params
+from bodyguards.ros import convert, markers, params, shutdown
 from bodyguards.ros.agent_tick import agent_tick
 from bodyguards.ros.convert import caller
 from bodyguards.ros.diagnostics import DiagnosticsReporter, take_packet
@@ -127,7 +127,7 @@ class RobotNode:
         rospy.Subscriber("packets_in", InfoPacket, self.on_packet, queue_size=16)
         self.diagnostics = DiagnosticsReporter(self.rejects, p.name, p.diagnostics_period)
         self.pub_tick = rospy.Publisher("tick", Time, queue_size=4)  # sim_node's lockstep
-        self.timer = rospy.Timer(rospy.Duration(p.tick), self.tick)
+        self.timer = shutdown.timer(p.tick, self.tick)
         rospy.loginfo("%s: %s strategy, map frame %s, goal (%.2f, %.2f) m in it", p.name, p.method, p.map_frame,
                       *local.goal)
 
