@@ -117,6 +117,10 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--speed", type=_pace, default=1.0, metavar="X", help="playback at X times real time")
     replay.add_argument("--mission", default=None, help="the mission YAML, to show its goal (a bag does not hold it)")
 
+    # Its own parser (bodyguards.field.testbed.main); listed here for --help.
+    commands.add_parser("testbed", add_help=False,
+                        help="a mission with every agent on its own ROS master in its own network namespace, "
+                             "over an emulated radio (root; docs/field_link.md)")
     check = commands.add_parser("check", help="load and validate a mission or a Stage world; print what it holds")
     check.add_argument("mission", help="mission YAML file, or a Stage .world file")
     check.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
@@ -154,6 +158,11 @@ def _methods():
 
 def main(argv: list[str] | None = None) -> int:
     """Runs the command line; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["testbed"]:
+        from bodyguards.field import testbed
+
+        return testbed.main(argv[1:])
     args = build_parser().parse_args(argv)
     if args.command == "bench":
         import importlib

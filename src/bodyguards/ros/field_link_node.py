@@ -14,12 +14,14 @@ at) travels with its packets, so a receiver moves them with no tf from another m
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
 import threading
 import traceback
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Dict, Optional
 
 import rospy
@@ -50,6 +52,7 @@ class FieldLinkParams:
     quality_threshold: float
     tick: float
     link: LinkConfig
+    counts_out: str = ""
 
 
 def _peers(value) -> Dict[str, str]:
@@ -84,7 +87,7 @@ def read_params() -> FieldLinkParams:
         world_pose=Pose2D(*pose) if pose else Pose2D(), map_frame=params.get("map_frame", f"{name}/map", str),
         quality_threshold=params.get("quality_threshold", 0.5, float, minimum=0.0),
         tick=params.get("tick", 0.05, float, minimum=0.001),
-        link=link)
+        link=link, counts_out=params.get("counts_out", "", str))
 
 
 def _key() -> bytes:
@@ -141,7 +144,7 @@ class FieldLinkNode:
 
     def spin(self) -> None:
         """The link's loop: heartbeats, retries, and what arrives (its own thread)."""
-        while not rospy.is_shutdown():
+        while not shutdown.shutting_down():
             try:
                 with self.lock:
                     self.link.tick()
@@ -149,6 +152,8 @@ class FieldLinkNode:
                     with self.lock:
                         self._take(received)
             except Exception:  # the link must keep running
+                if shutdown.shutting_down():
+                    return  # the link was closed under the loop (rospy's shutdown hook)
                 rospy.logerr("field_link: error in the link loop:\n%s", traceback.format_exc())
 
     def _take(self, received) -> None:
@@ -206,6 +211,22 @@ class FieldLinkNode:
         diagnostics = DiagnosticArray(status=[status])
         diagnostics.header.stamp = now
         self.pub_diagnostics.publish(diagnostics)
+        if self.p.counts_out:
+            self._write_counts()
+
+    def _write_counts(self) -> None:
+        """The link's counts so far as JSON at ``~counts_out`` (replaced whole: a reader never sees half)."""
+        with self.lock:  # each Counter as a plain dict (dataclasses.asdict would count its items again)
+            counts = {f.name: (dict(v) if isinstance(v := getattr(self.link.counts, f.name), dict) else v)
+                      for f in dataclasses.fields(self.link.counts)}
+        path = Path(self.p.counts_out)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            part = path.with_suffix(path.suffix + ".part")
+            part.write_text(json.dumps(counts, sort_keys=True) + "\n")
+            part.replace(path)
+        except OSError as err:
+            rospy.logwarn_throttle(60.0, "field_link: ~counts_out %s: %s", path, err)
 
 
 def _why_not(quality: float, rtt: float, data_age: Optional[float], p: FieldLinkParams) -> str:

@@ -25,25 +25,28 @@ Ended = Tuple[int, int, Navigation]  # robot index, goal sequence number, how it
 class MoveBaseServers:
     """One ``/<robot>/move_base`` action server per robot."""
 
-    def __init__(self, names: Sequence[str], to_world: ToWorld):
+    def __init__(self, names: Sequence[str], to_world: ToWorld, hosted: Optional[Sequence[str]] = None):
         """Starts the servers.
 
         Args:
             names: the robots' names, in index order.
             to_world: a point of a frame in the world frame (None: unknown frame).
+            hosted: the robots served here (default all): a test bed's platform serves its own.
         """
         self.names = list(names)
         self.to_world = to_world
         self.requests: deque = deque()
         self.goal_seq = [0] * len(self.names)
         self.nav_seq: Dict[int, int] = {}
-        self.servers: List[actionlib.SimpleActionServer] = []
+        self.servers: Dict[int, actionlib.SimpleActionServer] = {}
         for i, name in enumerate(self.names):
+            if hosted is not None and name not in hosted:
+                continue
             server = actionlib.SimpleActionServer(f"/{name}/move_base", MoveBaseAction, auto_start=False)
             server.register_goal_callback(lambda i=i: self.on_goal(i))
             server.register_preempt_callback(lambda i=i: self.on_preempt(i))
             start_move_base_server(server)
-            self.servers.append(server)
+            self.servers[i] = server
 
     # ---- actionlib's threads --------------------------------------------------------------
     def on_goal(self, i: int) -> None:
@@ -96,7 +99,7 @@ class MoveBaseServers:
 
     def feedback(self, i: int, odom) -> None:
         """Robot ``i``'s pose (an ``Odometry``) as its active goal's feedback."""
-        if self.servers[i].is_active():
+        if i in self.servers and self.servers[i].is_active():
             feedback = MoveBaseFeedback()
             feedback.base_position.header = odom.header
             feedback.base_position.pose = odom.pose.pose

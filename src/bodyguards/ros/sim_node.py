@@ -10,7 +10,8 @@ follows the robots' true poses and maps instead, stepping on stage_sim's clock
 has found and the operator's pose, and walks the simulated operator along the operator node's
 safe path. Ground truth (the map, the adversaries) stays inside this node and the comm relay.
 When the operator reaches the goal (or time runs out) it writes ``summary.json`` (the fields
-of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``.
+of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``. With ``~agents`` it is the
+platform of those agents only (the field test bed: :mod:`bodyguards.ros.sim_hosting`).
 
 It is also the fault injector of the simulated world (the mission's ``faults:``, or ``~fail``,
 ``~pose_noise`` and ``~range_noise`` in their place; the comm relay applies ``packet_loss``):
@@ -40,7 +41,7 @@ from std_msgs.msg import Bool, String, Time
 
 from bodyguards import core
 from bodyguards.agent.frames import Pose2D
-from bodyguards.agent.names import robot_index
+from bodyguards.agent.names import OPERATOR, robot_index
 from bodyguards.graph import briefing
 from bodyguards.graph.lockstep import AgentTicks
 from bodyguards.graph.planning_times import add_report, check_report
@@ -51,9 +52,10 @@ from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.mending import mend_subscriptions
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
+from bodyguards.ros.sim_hosting import hosting_of
 from bodyguards.ros.sim_move_base import MoveBaseServers
 from bodyguards.ros.sim_node_params import SimNodeParams, read_params
-from bodyguards.ros.sim_stage import StageRobots, robot_frames
+from bodyguards.ros.sim_stage import StageRobots, robot_frames, warn_stage_faults
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.metrics import format_summary, summary
 from bodyguards.sim.runner import build_simulation
@@ -81,6 +83,8 @@ class SimNode:
         self.mission = mission
         self.world = SimWorld(sim, robot_frames(path, len(sim.robots)) if self.stage else None)
         self.names = [r.view.name for r in sim.robots]
+        self.hosting = hosting_of(p, self.names)  # whose platform this is (the test bed: one agent)
+        hosted = [n for n in self.names if self.hosting.hosts(n)]
         self.clock_offset = TIME_OFFSET_S  # ROS time of mission time 0 [s] (stage: when the mission starts)
         self.frames: Dict[str, Pose2D] = {p.world_frame: Pose2D()}
         for a in self.world.agents():
@@ -99,14 +103,11 @@ class SimNode:
         self.pub_status = rospy.Publisher("/mission/status", String, **latched)
         self.pub_done = rospy.Publisher("/mission/done", Bool, **latched)
         self.pub_detected = {n: rospy.Publisher(f"/{n}/detected_adversaries", AdversaryArray, **latched)
-                             for n in self.names}
+                             for n in hosted}
         self.pub_operator = rospy.Publisher("/operator/pose", PoseStamped, queue_size=2)
         self.pub_failed = rospy.Publisher("/mission/failed_robots", FailedRobots, **latched)
-        if self.stage and faults.range_noise > 0:
-            rospy.logwarn("sim_node: range_noise acts on the kinematic platform only; on platform:=stage "
-                          "stage_sim's ~range_noise is the laser's noise")
-        if self.stage and faults.pose_noise > 0:
-            rospy.loginfo("sim_node: on platform:=stage, stage_sim's ~pose_noise drifts the robots' odometry")
+        if self.stage:
+            warn_stage_faults(faults)
         self.pub_clock = self.pub_maps = self.pub_odom = None
         self.move_base: Optional[MoveBaseServers] = None
         self.tracker: Optional[StageRobots] = None
@@ -115,20 +116,20 @@ class SimNode:
             self.tracker.wait_for_starts(p.startup_timeout)
         else:
             self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=4)
-            self.pub_maps = {n: rospy.Publisher(f"/{n}/map", OccupancyGrid, **latched) for n in self.names}
-            self.pub_odom = {n: rospy.Publisher(f"/{n}/odom", Odometry, queue_size=2) for n in self.names}
-            self.move_base = MoveBaseServers(self.names, self.to_world)
+            self.pub_maps = {n: rospy.Publisher(f"/{n}/map", OccupancyGrid, **latched) for n in hosted}
+            self.pub_odom = {n: rospy.Publisher(f"/{n}/odom", Odometry, queue_size=2) for n in hosted}
+            self.move_base = MoveBaseServers(self.names, self.to_world, hosted)
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
         rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
         rospy.Subscriber("/comm/counts", LinkCounts, self.on_counts, queue_size=4)
         rospy.Subscriber(PLANNING_TIMES_TOPIC, PlanningTimes, self.on_planning_times, queue_size=32)
         self.ticks = AgentTicks(p.lockstep)
-        if not self.stage:
-            for name in [*self.names, "operator"]:
-                rospy.Subscriber(f"/{name}/tick", Time, self.on_tick, callback_args=name, queue_size=4)
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
+        else:
+            for name in [n for n in [*self.names, OPERATOR] if self.hosting.hosts(n)]:
+                rospy.Subscriber(f"/{name}/tick", Time, self.on_tick, callback_args=name, queue_size=4)
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
         rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
         self._publish_clock()
@@ -153,7 +154,7 @@ class SimNode:
         out = []
         for agent in self.world.agents():
             name = agent.view.name
-            if self.stage and name != "operator":
+            if (self.stage and name != OPERATOR) or not self.hosting.hosts(name):
                 continue  # stage_sim places robot_i/map, the mapper robot_i/odom in it
             frame = self.world.frame(name)
             out.append(convert.transform_msg(self.p.world_frame, f"{name}/map", (frame.x, frame.y, frame.yaw), stamp))
@@ -250,6 +251,7 @@ class SimNode:
             self._publish_failed(failed)
         self._publish_clock()
         self._publish_state()
+        self.hosting.report(self.world.sim.t, {a.view.name: a.view.position for a in self.world.agents()})
 
     def _publish_failed(self, failed: Dict[str, float]) -> None:
         """``/mission/failed_robots``: every robot that has failed so far, and when."""
@@ -263,10 +265,12 @@ class SimNode:
         sim = self.world.sim
         transforms = []
         for i, robot in enumerate(sim.robots):
-            if self.stage:
-                self._publish_detected(robot.view.name, robot)
-                continue
             name = robot.view.name
+            if not self.hosting.hosts(name):
+                continue
+            if self.stage:
+                self._publish_detected(name, robot)
+                continue
             local = self.world.frame(name).inverse()
             x, y = local.apply(robot.view.position)
             base = (x, y, robot.heading)
@@ -278,9 +282,9 @@ class SimNode:
             self.pub_odom[name].publish(odom)
             self.move_base.feedback(i, odom)
             self._publish_map(name, robot)
-        operator = sim.operator
-        local = self.world.frame("operator").inverse()
-        x, y = local.apply(operator.view.position)
+        if not self.hosting.hosts(OPERATOR):
+            return self.tf.sendTransform(transforms)
+        x, y = self.world.frame(OPERATOR).inverse().apply(sim.operator.view.position)
         transforms.append(convert.transform_msg("operator/map", "operator/base_link", (x, y, 0.0), stamp))
         self.tf.sendTransform(transforms)
         pose = PoseStamped()
@@ -316,17 +320,18 @@ class SimNode:
         status = self.world.start()
         if self.stage:
             return self._run_on_clock(status)
-        next_wall = time.monotonic()
+        next_wall = self.hosting.schedule_start()  # the test bed's platforms keep one schedule
+        time.sleep(max(0.0, next_wall - time.monotonic()))
         period = self.p.dt / self.p.rate
         while status is None and not rospy.is_shutdown():
             self._wait_for_agents()
             self.step()
-            status = self.world.sim.status
+            status = self.world.sim.status or self.hosting.poll_end()
             next_wall += period
             delay = next_wall - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
-            else:
+            elif not self.hosting.on_schedule:
                 next_wall = time.monotonic()  # behind: do not try to catch up in a burst
         return status or "interrupted"
 
@@ -346,6 +351,7 @@ class SimNode:
         with self.lock:
             result = summary(self.world.sim, time.monotonic() - self.wall0)
         result["status"] = status
+        self.hosting.announce_end(self.world.sim.t, status)
         if self.p.out:
             out = Path(self.p.out)
             out.mkdir(parents=True, exist_ok=True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from bodyguards.agent.names import is_agent
 from bodyguards.graph.lockstep import LockstepConfig
 from bodyguards.ros import params
 from bodyguards.strategy.registry import METHODS
@@ -36,6 +37,9 @@ class SimNodeParams:
     pose_noise: float
     range_noise: float
     lockstep: LockstepConfig = field(default_factory=LockstepConfig)
+    agents: tuple = ()  # hosted agents (sim_hosting.py); empty: all
+    control_dir: str = ""
+    start_wall: float = 0.0
 
     def faults(self, mission_faults: FaultSpec) -> FaultSpec:
         """The mission's faults with the parameters given in their place."""
@@ -72,4 +76,13 @@ def read_params() -> SimNodeParams:
         pose_noise=params.get("pose_noise", -1.0, float),
         range_noise=params.get("range_noise", -1.0, float),
         lockstep=params.read_config(LockstepConfig, ("lockstep", "lockstep_lead", "lockstep_wait")),
+        agents=_names(params.get("agents", [], list)),
+        control_dir=params.get("control_dir", "", str),
+        start_wall=params.get("start_wall", 0.0, float, minimum=0.0),
     )
+
+
+def _names(value: list) -> tuple:
+    if not all(isinstance(v, str) and is_agent(v) for v in value):
+        raise params.ParamError(f"~agents: expected agent names (operator, robot_<i>), got {value!r}")
+    return tuple(value)

@@ -40,6 +40,15 @@ def robot_frames(mission_path: Path, robots: int) -> List[Pose2D]:
         raise params.ParamError(f"~mission: {err}") from None
 
 
+def warn_stage_faults(faults) -> None:
+    """Says where the mission's noise acts when stage_sim moves and senses the robots."""
+    if faults.range_noise > 0:
+        rospy.logwarn("sim_node: range_noise acts on the kinematic platform only; on platform:=stage "
+                      "stage_sim's ~range_noise is the laser's noise")
+    if faults.pose_noise > 0:
+        rospy.loginfo("sim_node: on platform:=stage, stage_sim's ~pose_noise drifts the robots' odometry")
+
+
 class StageRobots:
     """The robots' side of sim_node on the Stage-style platform: subscriptions into a tracked world.
 

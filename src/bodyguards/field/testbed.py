@@ -1,0 +1,266 @@
+"""A whole mission on the field test bed: every agent on its own ROS master in its own network
+namespace, packets only through the field links over an emulated radio (``bodyguards testbed``).
+
+The referee (this process, in the machine's own namespace) makes the hosts
+(:mod:`bodyguards.field.testbed_net`), starts ``launch/testbed_agent.launch`` on each (its
+master, its simulated platform, its robot or operator node, its field link), and then only
+listens on the control channel (:mod:`bodyguards.field.control`): from the true positions the
+platforms report it opens and closes each pair's link by ``eq:com`` on the ground truth, with
+random loss on the links that hold (:mod:`bodyguards.field.radio`). When the operator's
+platform reports the end (the operator at the goal, or time out), it tells every platform,
+waits for the launches to finish, and merges the hosts' ``summary.json``: the mission's
+figures from the operator's host (reach time, safety, the operator's walk), each robot's from
+its own, the radio's and the links' counts. The hosts are removed afterwards, also on a failure.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Dict, List, Optional
+
+from bodyguards.agent.names import OPERATOR
+from bodyguards.field import control
+from bodyguards.field.radio import NftRadio
+from bodyguards.field.testbed_net import Hosts, unavailable
+
+PORT = 7400  # every field link listens here, on its host's radio address
+
+
+@dataclass(frozen=True)
+class TestbedConfig:
+    """A test bed mission.
+
+    Attributes:
+        mission: a mission name in ``worlds/`` or a mission YAML.
+        robots: team size (0: the mission's).
+        seed: as ``bodyguards run --seed``.
+        method: the agents' strategy.
+        rate: simulated seconds per wall-clock second, on every host.
+        loss: share of packets lost on a link that holds, in [0, 1).
+        rate_kbit: each host's sending capacity [kbit/s]; 0 for none.
+        delay_ms: added delay [ms] (needs the kernel's netem); 0 for none.
+        startup_s: [s] of wall time for the hosts to start before mission time 0.
+        out: where the merged ``summary.json`` and each host's folder go.
+    """
+
+    mission: str = "tiny_rooms"
+    robots: int = 0
+    seed: int = 0
+    method: str = "bodyguards"
+    rate: float = 1.0
+    loss: float = 0.2
+    rate_kbit: float = 1000.0
+    delay_ms: float = 0.0
+    startup_s: float = 20.0
+    out: str = "results/testbed"
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.loss < 1.0:
+            raise ValueError(f"loss: must be in [0, 1), got {self.loss}")
+        if not self.rate > 0 or self.startup_s < 0 or self.robots < 0:
+            raise ValueError("rate: must be > 0; startup_s, robots: >= 0")
+
+
+def _worlds() -> Path:
+    return Path(__file__).resolve().parents[3] / "worlds"
+
+
+def _simulation(cfg: TestbedConfig):
+    """The mission as every platform builds it (the same seed: the same starts and adversaries)."""
+    from bodyguards.graph import briefing
+    from bodyguards.graph.sim_world import PlannedElsewhere
+    from bodyguards.sim.runner import build_simulation
+    from bodyguards.world.mission import load_mission
+
+    path = briefing.resolve_mission(cfg.mission, _worlds())
+    return path, build_simulation(load_mission(path), PlannedElsewhere(cfg.method), seed=cfg.seed,
+                                  robots=cfg.robots or None)
+
+
+class Referee:
+    """The test bed's referee and radio emulator for one mission (see the module's text)."""
+
+    def __init__(self, cfg: TestbedConfig):
+        self.cfg = cfg
+        self.path, sim = _simulation(cfg)
+        self.sim = sim
+        self.agents = [r.view.name for r in sim.robots] + [OPERATOR]
+        self.starts = {a.view.name: a.view.position for a in [*sim.robots, sim.operator]}
+        self.positions = dict(self.starts)
+        self.out = Path(cfg.out)
+        self.refused: List[str] = []
+        self.log: List[str] = []
+
+    def run(self) -> dict:
+        """Runs the mission; returns the merged summary (also written to ``out/summary.json``)."""
+        reason = unavailable()
+        if reason:
+            raise RuntimeError(f"the test bed cannot run here: {reason}")
+        self.out.mkdir(parents=True, exist_ok=True)
+        channel = control.make_directory(Path(tempfile.mkdtemp(prefix="bg_control_")))
+        try:
+            with Hosts(self.agents, self.cfg.rate_kbit, self.cfg.delay_ms) as hosts:
+                return self._run_on(hosts, channel)
+        finally:
+            shutil.rmtree(channel, ignore_errors=True)
+
+    def _run_on(self, hosts: Hosts, channel: Path) -> dict:
+        cfg = self.cfg
+        radio = NftRadio({a: (h.namespace, h.address) for a, h in hosts.hosts.items()}, self.sim.truth,
+                         self.sim.params.comm_range, cfg.loss)
+        radio.update(self.positions)
+        peers = self.out / "peers.yaml"
+        peers.write_text("".join(f"{a}: tcp://{h.address}:{PORT}\n" for a, h in hosts.hosts.items()))
+        referee = control.ControlSocket(channel, control.REFEREE)
+        start_wall = time.time() + cfg.startup_s
+        key = secrets.token_hex(16)  # this mission's shared key, given to every host
+        launches = {a: self._launch(hosts.hosts[a], peers, channel, start_wall, key) for a in self.agents}
+        wall_limit = start_wall + self.sim.config.time_limit / cfg.rate + 30.0
+        status = None
+        try:
+            while status is None:
+                control.wait_readable(referee, 0.2)
+                status = self._take(referee, radio)
+                gone = [a for a, p in launches.items() if p.poll() is not None]
+                if status is None and gone:
+                    status = "host_exited"
+                    self.log.append(f"{', '.join(gone)}'s launch ended before the mission did")
+                if status is None and time.time() > wall_limit:
+                    status = "timeout"
+            for agent in self.agents:
+                referee.send(agent, control.Report("end", control.REFEREE, 0.0, status=status))
+            self._stop(launches)
+        finally:
+            for process in launches.values():
+                if process.poll() is None:
+                    process.kill()
+            referee.close()
+        return self._summary(status, radio)
+
+    def _launch(self, host, peers: Path, channel: Path, start_wall: float, key: str) -> subprocess.Popen:
+        cfg, agent = self.cfg, host.agent
+        folder = self.out / agent
+        folder.mkdir(parents=True, exist_ok=True)
+        x, y = self.starts[agent]
+        env = {**os.environ, "ROS_MASTER_URI": "http://127.0.0.1:11311", "ROS_HOSTNAME": "127.0.0.1",
+               "ROS_HOME": str(folder / "ros"), "BODYGUARDS_LINK_KEY": key}
+        env.pop("ROS_IP", None)
+        args = [f"agent:={agent}", f"mission:={self.path}", f"robots:={len(self.agents) - 1}", f"seed:={cfg.seed}",
+                f"method:={cfg.method}", f"rate:={cfg.rate:g}", f"out:={folder}", f"peers:={peers}",
+                f"x:={x!r}", f"y:={y!r}", f"control_dir:={channel}", f"start_wall:={start_wall!r}"]
+        with open(folder / "launch.log", "w") as log:  # the child keeps its own copy of the descriptor
+            return subprocess.Popen(host.run("roslaunch", "bodyguards", "testbed_agent.launch", *args), env=env,
+                                    stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def _take(self, referee: control.ControlSocket, radio: NftRadio) -> Optional[str]:
+        """The platforms' reports: positions to the radio; the operator's end, if it came."""
+        reports, refused = referee.receive(self.agents)
+        self.refused += refused
+        status = None
+        for report in reports:
+            if report.kind == "pose":
+                self.positions[report.agent] = report.position
+            elif report.agent == OPERATOR:
+                status = report.status
+        radio.update(self.positions)
+        return status
+
+    def _stop(self, launches: Dict[str, subprocess.Popen], grace_s: float = 30.0) -> None:
+        """Waits for each launch to end by itself (its sim_node ends it), then SIGINT, then SIGKILL."""
+        deadline = time.monotonic() + grace_s
+        for process in launches.values():
+            try:
+                process.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGINT)
+        for process in launches.values():
+            try:
+                process.wait(timeout=15.0)
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGKILL)
+
+    def _summary(self, status: str, radio: NftRadio) -> dict:
+        """The hosts' summaries merged (see the module's text), written to ``out/summary.json``."""
+        hosts = {a: _read_json(self.out / a / "summary.json") for a in self.agents}
+        links = {a: _read_json(self.out / a / "link_counts.json") for a in self.agents}
+        result = dict(hosts[OPERATOR] or {})
+        result["status"] = status
+        robots = [name for name in self.agents if name != OPERATOR]
+        result["robot_distance_m"] = [((hosts[r] or {}).get("robot_distance_m") or [0.0] * len(robots))[k]
+                                      for k, r in enumerate(robots)]
+        finds = [(hosts[r] or {}).get("find_time_s") for r in robots]
+        result["find_time_s"] = min((f for f in finds if f is not None), default=None)
+        # Each host times its own planner: the robots' cycles are on the robots' hosts.
+        result["planning_ms"] = {a: (s or {}).get("planning_ms", {}) for a, s in hosts.items()}
+        cells = self.sim.truth.width * self.sim.truth.height
+        result["testbed"] = {
+            "config": asdict(self.cfg),
+            "hosts_reported": sorted(a for a, s in hosts.items() if s is not None),
+            "radio_link_changes": radio.changes,
+            "control_refused": self.refused,
+            "log": self.log,
+            "link_bytes_sent": {a: sum((c or {}).get("bytes_sent", {}).values()) for a, c in links.items()},
+            "link_bytes_sent_by_kind": {a: (c or {}).get("bytes_sent", {}) for a, c in links.items()},
+            "link_frames_sent": {a: (c or {}).get("frames_sent", {}) for a, c in links.items()},
+            # What the same map frames would have cost as whole raw maps (cells and cleared mask, a byte each)
+            "whole_map_bytes": {a: 2 * cells * (c or {}).get("frames_sent", {}).get("map", 0)
+                                for a, c in links.items()},
+            "link_refused": {a: (c or {}).get("rejected", {}) for a, c in links.items()},
+            "maps_given_up": {a: (c or {}).get("maps_given_up", 0) for a, c in links.items()},
+        }
+        (self.out / "summary.json").write_text(json.dumps(result, indent=2) + "\n")
+        return result
+
+
+def _read_json(path: Path) -> Optional[dict]:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """``bodyguards testbed``: one mission on the test bed; prints the merged summary."""
+    import argparse
+
+    from bodyguards.sim.metrics import format_summary
+
+    defaults = TestbedConfig()
+    parser = argparse.ArgumentParser(prog="bodyguards testbed", description=__doc__.split("\n\n")[0])
+    parser.add_argument("mission", nargs="?", default=defaults.mission)
+    parser.add_argument("--robots", type=int, default=defaults.robots)
+    parser.add_argument("--seed", type=int, default=defaults.seed)
+    parser.add_argument("--method", default=defaults.method)
+    parser.add_argument("--rate", type=float, default=defaults.rate, help="simulated seconds per wall second")
+    parser.add_argument("--loss", type=float, default=defaults.loss, help="share lost on links that hold")
+    parser.add_argument("--rate-kbit", type=float, default=defaults.rate_kbit, help="each host's cap [kbit/s]")
+    parser.add_argument("--delay-ms", type=float, default=defaults.delay_ms, help="needs netem in the kernel")
+    parser.add_argument("--startup", type=float, default=defaults.startup_s, help="[s] before mission time 0")
+    parser.add_argument("--out", default=defaults.out)
+    a = parser.parse_args(argv)
+    try:
+        cfg = TestbedConfig(a.mission, a.robots, a.seed, a.method, a.rate, a.loss, a.rate_kbit, a.delay_ms,
+                            a.startup, a.out)
+        result = Referee(cfg).run()
+    except (ValueError, OSError, RuntimeError) as err:
+        print(f"bodyguards testbed: {err}", file=sys.stderr)
+        return 2
+    print(format_summary(result))
+    bed = result["testbed"]
+    print(f"radio link changes {bed['radio_link_changes']}, link bytes sent {bed['link_bytes_sent']}")
+    print(f"wrote {Path(cfg.out) / 'summary.json'}")
+    return 0 if result.get("status") == "reached" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
