@@ -19,6 +19,7 @@
   <arg name="y" default="0.0" doc="the agent's start in the world frame [m]"/>
   <arg name="control_dir" default="" doc="the referee's control channel (bodyguards.field.control); empty: none"/>
   <arg name="start_wall" default="0.0" doc="wall-clock time of mission time 0 [s since the epoch], the same on every host"/>
+  <arg name="resume" default="[]" doc="[t, x, y]: a robot's platform started again at mission time t where its base had stopped"/>
   <arg name="operator" value="$(eval agent == 'operator')"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -36,6 +37,7 @@
     <rosparam param="agents" subst_value="true">[$(arg agent)]</rosparam>
     <param name="control_dir" value="$(arg control_dir)" type="str"/>
     <param name="start_wall" value="$(arg start_wall)" type="double"/>
+    <rosparam param="resume" subst_value="true">$(arg resume)</rosparam>
   </node>
 
   <group ns="$(arg agent)">

@@ -117,6 +117,12 @@ class Counts:
     not_sent: Counter = field(default_factory=Counter)  # by kind: the peer not connected, or its queue full
     rejected: Counter = field(default_factory=Counter)  # by wire reason, or "replay" (an old session's)
     maps_given_up: int = 0
+    last_refusal: str = ""  # why the latest refused frame was refused (for the node's log)
+
+    def refuse(self, reason: str, why: str) -> None:
+        """Counts a refused frame under ``reason`` (a wire reason or ``replay``); ``why`` says more."""
+        self.rejected[reason] += 1
+        self.last_refusal = f"{reason}: {why}"
 
 
 class FieldLink:
@@ -277,7 +283,7 @@ class FieldLink:
                 if identity != frame.sender.encode():
                     raise WireError(f"sender {frame.sender!r} on the connection of {identity[:32]!r}", "sender")
             except WireError as err:
-                self.counts.rejected[err.reason] += 1
+                self.counts.refuse(err.reason, str(err))
                 continue
             if not self._admit(frame, self._seen, frame_bytes(parts)):
                 continue
@@ -296,7 +302,7 @@ class FieldLink:
             if frame.kind != "heartbeat":
                 raise WireError(f"a {frame.kind!r} frame by UDP, where only heartbeats go", "malformed")
         except WireError as err:
-            self.counts.rejected[err.reason] += 1
+            self.counts.refuse(err.reason, f"by UDP: {err}")
             return
         if self._admit(frame, self._beats_seen, len(data)):
             self._handle(frame)
@@ -318,7 +324,7 @@ class FieldLink:
         it may start anew; an old session's frame played back is refused as a ``replay``."""
         verdict = self.sessions.admit(frame.sender, frame.header.get("session"), frame.stamp, self.clock())
         if verdict == REPLAY:
-            self.counts.rejected["replay"] += 1
+            self.counts.refuse("replay", f"{frame.sender}: a frame of an earlier session")
             return False
         if verdict == NEW:
             self._restarted(frame.sender)
@@ -360,15 +366,15 @@ class FieldLink:
         version, base, shape = header.get("version"), header.get("base"), header.get("shape")
         if not (isinstance(version, int) and (base is None or isinstance(base, int)) and isinstance(shape, list)
                 and len(shape) == 2 and all(isinstance(v, int) for v in shape)):
-            self.counts.rejected["malformed"] += 1
+            self.counts.refuse("malformed", f"{frame.sender}: map header {header!r}")
             return None
         try:
             data = self._receivers[frame.sender].apply(Encoded(version, base, (shape[0], shape[1]), frame.body))
         except NeedFullMapError:
             self._send(frame.sender, "need_full", {"version": version})
             return None
-        except ValueError:
-            self.counts.rejected["malformed"] += 1
+        except ValueError as err:
+            self.counts.refuse("malformed", f"{frame.sender}: map version {version}: {err}")
             return None
         self._send(frame.sender, "ack", {"version": version})
         return Received(frame.sender, "map", map=data, version=version, stamp=frame.stamp)

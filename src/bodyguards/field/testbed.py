@@ -16,6 +16,7 @@ its own, the radio's and the links' counts. The hosts are removed afterwards, al
 from __future__ import annotations
 
 import json
+import math
 import os
 import secrets
 import shutil
@@ -26,12 +27,12 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
-from bodyguards.agent.names import OPERATOR
+from bodyguards.agent.names import OPERATOR, is_agent
 from bodyguards.field import control
 from bodyguards.field.radio import NftRadio
-from bodyguards.field.testbed_net import Hosts, unavailable
+from bodyguards.field.testbed_net import Hosts, kill_all, unavailable
 
 PORT = 7400  # every field link listens here, on its host's radio address
 
@@ -51,6 +52,11 @@ class TestbedConfig:
         delay_ms: added delay [ms] (needs the kernel's netem); 0 for none.
         startup_s: [s] of wall time for the hosts to start before mission time 0.
         out: where the merged ``summary.json`` and each host's folder go.
+        restart: ``ROBOT@T``: at mission time T [s] every process on that robot's host is
+            killed (SIGKILL: its master, platform, nodes and link at once, as a power cut),
+            and after ``down_s`` [s] of wall time its launch starts again, the platform where the
+            base had stopped; "" for none.
+        down_s: how long the restarted host stays dead [s].
     """
 
     mission: str = "tiny_rooms"
@@ -63,12 +69,32 @@ class TestbedConfig:
     delay_ms: float = 0.0
     startup_s: float = 20.0
     out: str = "results/testbed"
+    restart: str = ""
+    down_s: float = 5.0
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.loss < 1.0:
             raise ValueError(f"loss: must be in [0, 1), got {self.loss}")
         if not self.rate > 0 or self.startup_s < 0 or self.robots < 0:
             raise ValueError("rate: must be > 0; startup_s, robots: >= 0")
+        self.restart_at()
+
+    def restart_at(self) -> Optional[Tuple[str, float]]:
+        """``restart`` as (robot, mission time [s]), or None.
+
+        Raises:
+            ValueError: not ``robot_<i>@T`` with T > 0.
+        """
+        if not self.restart:
+            return None
+        name, _, when = self.restart.partition("@")
+        try:
+            t = float(when)
+        except ValueError:
+            t = math.nan
+        if not (is_agent(name) and name != OPERATOR and t > 0 and math.isfinite(t)):
+            raise ValueError(f"restart: expected ROBOT@T (robot_<i>, T > 0 [s]), got {self.restart!r}")
+        return name, t
 
 
 def _worlds() -> Path:
@@ -87,6 +113,18 @@ def _simulation(cfg: TestbedConfig):
                                   robots=cfg.robots or None)
 
 
+@dataclass(frozen=True)
+class _Bed:
+    """What every host's launch is given: the hosts, the peers' file, the control channel's
+    directory, mission time 0 on the wall clock, the mission's shared key."""
+
+    hosts: Hosts
+    peers: Path
+    channel: Path
+    start_wall: float
+    key: str
+
+
 class Referee:
     """The test bed's referee and radio emulator for one mission (see the module's text)."""
 
@@ -100,6 +138,13 @@ class Referee:
         self.out = Path(cfg.out)
         self.refused: List[str] = []
         self.log: List[str] = []
+        self.t = 0.0  # the latest mission time reported
+        restart = cfg.restart_at()
+        if restart is not None and restart[0] not in self.agents:
+            raise ValueError(f"restart: {restart[0]} is not of this team ({', '.join(self.agents)})")
+        self._restart = restart
+        self._down: Optional[Tuple[float, float]] = None  # (wall time it went down, mission time then)
+        self._bed: Optional[_Bed] = None  # set when the hosts are up
 
     def run(self) -> dict:
         """Runs the mission; returns the merged summary (also written to ``out/summary.json``)."""
@@ -123,15 +168,16 @@ class Referee:
         peers.write_text("".join(f"{a}: tcp://{h.address}:{PORT}\n" for a, h in hosts.hosts.items()))
         referee = control.ControlSocket(channel, control.REFEREE)
         start_wall = time.time() + cfg.startup_s
-        key = secrets.token_hex(16)  # this mission's shared key, given to every host
-        launches = {a: self._launch(hosts.hosts[a], peers, channel, start_wall, key) for a in self.agents}
+        self._bed = _Bed(hosts, peers, channel, start_wall, secrets.token_hex(16))  # the mission's shared key
+        launches = {a: self._launch(a) for a in self.agents}
         wall_limit = start_wall + self.sim.config.time_limit / cfg.rate + 30.0
         status = None
         try:
             while status is None:
                 control.wait_readable(referee, 0.2)
                 status = self._take(referee, radio)
-                gone = [a for a, p in launches.items() if p.poll() is not None]
+                down = self._power_cycle(launches)
+                gone = [a for a, p in launches.items() if p.poll() is not None and a != down]
                 if status is None and gone:
                     status = "host_exited"
                     self.log.append(f"{', '.join(gone)}'s launch ended before the mission did")
@@ -147,18 +193,42 @@ class Referee:
             referee.close()
         return self._summary(status, radio)
 
-    def _launch(self, host, peers: Path, channel: Path, start_wall: float, key: str) -> subprocess.Popen:
-        cfg, agent = self.cfg, host.agent
+    def _power_cycle(self, launches: Dict[str, subprocess.Popen]) -> Optional[str]:
+        """``restart``: cuts the robot's host at its time, starts it again ``down_s`` later.
+        Returns the robot while its host is down (its launch has ended: no failure)."""
+        if self._restart is None:
+            return None
+        agent, at = self._restart
+        if self._down is None and self.t >= at:
+            kill_all(self._bed.hosts.hosts[agent].namespace, grace_s=2.0, signals=(signal.SIGKILL,))
+            self._down = (time.monotonic(), self.t)
+            self.log.append(f"{agent}: host killed at {self.t:.1f} s at {self.positions[agent]}")
+        if self._down is None:
+            return None
+        went, t = self._down
+        if launches[agent].poll() is not None and time.monotonic() - went >= self.cfg.down_s:
+            x, y = self.positions[agent]
+            launches[agent] = self._launch(agent, (t, x, y))
+            self.log.append(f"{agent}: host started again at {self.t:.1f} s, where it had stopped")
+            self._restart = None
+            return None
+        return agent
+
+    def _launch(self, agent: str, resume: Tuple[float, ...] = ()) -> subprocess.Popen:
+        """Starts ``agent``'s launch on its host (``resume``: its platform's ``~resume``)."""
+        cfg, bed = self.cfg, self._bed
+        host = bed.hosts.hosts[agent]
         folder = self.out / agent
         folder.mkdir(parents=True, exist_ok=True)
         x, y = self.starts[agent]
         env = {**os.environ, "ROS_MASTER_URI": "http://127.0.0.1:11311", "ROS_HOSTNAME": "127.0.0.1",
-               "ROS_HOME": str(folder / "ros"), "BODYGUARDS_LINK_KEY": key}
+               "ROS_HOME": str(folder / "ros"), "BODYGUARDS_LINK_KEY": bed.key}
         env.pop("ROS_IP", None)
         args = [f"agent:={agent}", f"mission:={self.path}", f"robots:={len(self.agents) - 1}", f"seed:={cfg.seed}",
-                f"method:={cfg.method}", f"rate:={cfg.rate:g}", f"out:={folder}", f"peers:={peers}",
-                f"x:={x!r}", f"y:={y!r}", f"control_dir:={channel}", f"start_wall:={start_wall!r}"]
-        with open(folder / "launch.log", "w") as log:  # the child keeps its own copy of the descriptor
+                f"method:={cfg.method}", f"rate:={cfg.rate:g}", f"out:={folder}", f"peers:={bed.peers}",
+                f"x:={x!r}", f"y:={y!r}", f"control_dir:={bed.channel}", f"start_wall:={bed.start_wall!r}",
+                f"resume:=[{', '.join(repr(v) for v in resume)}]"]
+        with open(folder / "launch.log", "a") as log:  # the child keeps its own copy of the descriptor
             return subprocess.Popen(host.run("roslaunch", "bodyguards", "testbed_agent.launch", *args), env=env,
                                     stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
 
@@ -170,6 +240,7 @@ class Referee:
         for report in reports:
             if report.kind == "pose":
                 self.positions[report.agent] = report.position
+                self.t = max(self.t, report.t)
             elif report.agent == OPERATOR:
                 status = report.status
         radio.update(self.positions)
@@ -247,10 +318,13 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--delay-ms", type=float, default=defaults.delay_ms, help="needs netem in the kernel")
     parser.add_argument("--startup", type=float, default=defaults.startup_s, help="[s] before mission time 0")
     parser.add_argument("--out", default=defaults.out)
+    parser.add_argument("--restart", default="", metavar="ROBOT@T",
+                        help="kill every process on ROBOT's host at mission time T [s], start it again")
+    parser.add_argument("--down", type=float, default=defaults.down_s, help="[s] the restarted host stays dead")
     a = parser.parse_args(argv)
     try:
         cfg = TestbedConfig(a.mission, a.robots, a.seed, a.method, a.rate, a.loss, a.rate_kbit, a.delay_ms,
-                            a.startup, a.out)
+                            a.startup, a.out, a.restart, a.down)
         result = Referee(cfg).run()
     except (ValueError, OSError, RuntimeError) as err:
         print(f"bodyguards testbed: {err}", file=sys.stderr)

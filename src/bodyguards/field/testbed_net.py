@@ -139,7 +139,7 @@ class Hosts:
         present = set(_ip("netns", "list", check=False).stdout.split())
         for ns in names:
             if ns in present:
-                _kill_all(ns)
+                kill_all(ns)
         for ns in names:
             if ns in present:
                 _ip("netns", "del", ns, check=False)
@@ -150,9 +150,9 @@ class Hosts:
         return sorted(ns for ns in _ip("netns", "list", check=False).stdout.split() if ns in names)
 
 
-def _kill_all(namespace: str, grace_s: float = 3.0) -> None:
-    """SIGTERM to every process in ``namespace``, SIGKILL to those left after ``grace_s``."""
-    for sig in (signal.SIGTERM, signal.SIGKILL):
+def kill_all(namespace: str, grace_s: float = 3.0, signals=(signal.SIGTERM, signal.SIGKILL)) -> None:
+    """Each of ``signals`` in turn to every process in ``namespace``, ``grace_s`` apart until none is left."""
+    for sig in signals:
         pids = [int(p) for p in _ip("netns", "pids", namespace, check=False).stdout.split()]
         for pid in pids:
             with contextlib.suppress(ProcessLookupError):

@@ -204,6 +204,18 @@ class SimWorld:
         data[y, x] = value
         return grid.with_data(data)
 
+    def restart_at(self, name: str, t: float, position: core.Point) -> None:
+        """Robot ``name``'s platform started again mid-mission (its computer restarted where its
+        base had stopped): it stands at ``position`` [m, world] at mission time ``t`` [s]."""
+        robot = self.agent(name)
+        if robot.view.index < 0:
+            raise ValueError(f"{name}: only a robot's platform restarts (the operator's holds the safety monitor)")
+        truth = self.sim.truth
+        if not truth.contains(position) or not truth.known_free()[truth.cell_of(position)[::-1]]:
+            raise ValueError(f"{name}: restart position {position} is not free space of the world")
+        robot.view.position = (float(position[0]), float(position[1]))
+        self.sim.pass_time(t)
+
     def add_event(self, time: float, kind: str, agents: Tuple[str, str], position: core.Point) -> None:
         """A communication event the relay reported."""
         self.sim.events.append(Event(time, kind, agents, position))

@@ -111,6 +111,7 @@ class FieldLinkNode:
         self._last_layers = None
         self._maps: Dict[str, tuple] = {}  # peer -> (version, layers)
         self._docs: Dict[str, dict] = {}  # peer -> its latest document waiting for its map
+        self._rejected_logged = 0  # refusals already logged
         self.pub_packets = rospy.Publisher("packets_in", InfoPacket, queue_size=8)
         self.pub_quality = rospy.Publisher("link_quality", LinkState, queue_size=16)
         self.pub_diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=4)
@@ -199,6 +200,11 @@ class FieldLinkNode:
                       *((f"rejected {reason}", str(n)) for reason, n in sorted(counts.rejected.items())),
                       *((f"quality {peer}", f"{q:.2f}") for peer, (q, _, _) in sorted(qualities.items()))]
             rejected = sum(counts.rejected.values())
+            last_refusal = counts.last_refusal
+        if rejected > self._rejected_logged:
+            rospy.logwarn("field_link: %d frame(s) refused since the last report; the latest: %s",
+                          rejected - self._rejected_logged, last_refusal)
+            self._rejected_logged = rejected
         for peer, (quality, rtt, data_age) in qualities.items():
             msg = LinkState(a=self.p.name, b=peer, connected=quality >= self.p.quality_threshold, distance=math.nan,
                             quality=quality, reason=_why_not(quality, rtt, data_age, self.p))
@@ -218,7 +224,7 @@ class FieldLinkNode:
         """The link's counts so far as JSON at ``~counts_out`` (replaced whole: a reader never sees half)."""
         with self.lock:  # each Counter as a plain dict (dataclasses.asdict would count its items again)
             counts = {f.name: (dict(v) if isinstance(v := getattr(self.link.counts, f.name), dict) else v)
-                      for f in dataclasses.fields(self.link.counts)}
+                      for f in dataclasses.fields(self.link.counts) if f.name != "last_refusal"}
         path = Path(self.p.counts_out)
         try:
             path.parent.mkdir(parents=True, exist_ok=True)

@@ -74,6 +74,22 @@ class Hosting:
             except control.ControlError as err:
                 raise ValueError(f"control_dir: {err}") from None
 
+    def restart(self, world, resume: Sequence[float]) -> None:
+        """``~resume`` ``[t, x, y]``: this robot's platform starts again at mission time ``t`` [s]
+        where its base had stopped, ``(x, y)`` [m, world] (``[]``: a start at the start).
+
+        Raises:
+            ParamError: not ``[]`` or three numbers, not one robot hosted, or not free space.
+        """
+        if not resume:
+            return
+        if len(resume) != 3 or len(self.agents) != 1:
+            raise params.ParamError(f"~resume: expected [t, x, y] for the one agent hosted, got {list(resume)!r}")
+        try:
+            world.restart_at(next(iter(self.agents)), resume[0], (resume[1], resume[2]))
+        except ValueError as err:
+            raise params.ParamError(f"~resume: {err}") from None
+
     def hosts(self, name: str) -> bool:
         """True when agent ``name``'s platform is this node."""
         return name in self.agents

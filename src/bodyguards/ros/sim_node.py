@@ -84,6 +84,7 @@ class SimNode:
         self.world = SimWorld(sim, robot_frames(path, len(sim.robots)) if self.stage else None)
         self.names = [r.view.name for r in sim.robots]
         self.hosting = hosting_of(p, self.names)  # whose platform this is (the test bed: one agent)
+        self.hosting.restart(self.world, p.resume)
         hosted = [n for n in self.names if self.hosting.hosts(n)]
         self.clock_offset = TIME_OFFSET_S  # ROS time of mission time 0 [s] (stage: when the mission starts)
         self.frames: Dict[str, Pose2D] = {p.world_frame: Pose2D()}
@@ -320,7 +321,7 @@ class SimNode:
         status = self.world.start()
         if self.stage:
             return self._run_on_clock(status)
-        next_wall = self.hosting.schedule_start()  # the test bed's platforms keep one schedule
+        next_wall = self.hosting.schedule_start() + self.world.sim.t / self.p.rate  # one schedule on the bed
         time.sleep(max(0.0, next_wall - time.monotonic()))
         period = self.p.dt / self.p.rate
         while status is None and not rospy.is_shutdown():

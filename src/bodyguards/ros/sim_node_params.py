@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,6 +41,7 @@ class SimNodeParams:
     agents: tuple = ()  # hosted agents (sim_hosting.py); empty: all
     control_dir: str = ""
     start_wall: float = 0.0
+    resume: tuple = ()  # [t, x, y]: a restarted platform (sim_hosting.Hosting.restart)
 
     def faults(self, mission_faults: FaultSpec) -> FaultSpec:
         """The mission's faults with the parameters given in their place."""
@@ -79,7 +81,14 @@ def read_params() -> SimNodeParams:
         agents=_names(params.get("agents", [], list)),
         control_dir=params.get("control_dir", "", str),
         start_wall=params.get("start_wall", 0.0, float, minimum=0.0),
+        resume=_numbers("resume", params.get("resume", [], list)),
     )
+
+
+def _numbers(name: str, value: list) -> tuple:
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):
+        raise params.ParamError(f"~{name}: expected numbers, got {value!r}")
+    return tuple(float(v) for v in value)
 
 
 def _names(value: list) -> tuple:
