@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import os
 import subprocess
+import warnings
 from pathlib import Path
 
 import pytest
@@ -44,8 +45,11 @@ def test_tiny_rooms_reaches_the_goal_with_every_agent_on_its_own_master_over_a_l
     reason = testbed_net.unavailable()
     if reason:
         pytest.skip(reason)
-    cfg = BedConfig(mission="tiny_rooms", robots=2, seed=0, rate=1.0, loss=0.2, rate_kbit=1000.0, startup_s=15.0,
-                    out=str(tmp_path), restart="robot_1@30", down_s=5.0)
+    no_cap = testbed_net.qdisc_missing("tbf")
+    if no_cap:  # a kernel without the token bucket: the mission still runs, uncapped, and says so
+        warnings.warn(f"test bed without a bandwidth cap: {no_cap}", stacklevel=1)
+    cfg = BedConfig(mission="tiny_rooms", robots=2, seed=0, rate=1.0, loss=0.2, rate_kbit=0.0 if no_cap else 1000.0,
+                    startup_s=15.0, out=str(tmp_path), restart="robot_1@30", down_s=5.0)
     try:
         result = Referee(cfg).run()
     finally:

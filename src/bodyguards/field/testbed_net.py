@@ -66,6 +66,25 @@ def unavailable() -> str:
     return ""
 
 
+def qdisc_missing(kind: str) -> str:
+    """Why this kernel cannot shape a link with ``tc`` qdisc ``kind`` (``tbf``, ``netem``); "" when it can.
+
+    Tried on a veth link in a namespace of its own, removed afterwards.
+    """
+    probe = f"{PREFIX}q{os.getpid()}"
+    args = {"tbf": ["rate", "1mbit", "burst", "16kb", "latency", "200ms"], "netem": ["delay", "1ms"]}[kind]
+    try:
+        _ip("netns", "add", probe)
+        _ip("-n", probe, "link", "add", "d0", "type", "veth", "peer", "name", "d1")
+        result = subprocess.run(["tc", "-n", probe, "qdisc", "add", "dev", "d0", "root", kind, *args],
+                                capture_output=True, text=True)
+        return "" if result.returncode == 0 else f"tc qdisc {kind}: {result.stderr.strip()}"
+    except NetError as err:
+        return str(err)
+    finally:
+        _ip("netns", "del", probe, check=False)
+
+
 class Hosts:
     """The hosts of ``agents``, made on entering the ``with`` block and removed on leaving it.
 
