@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from bodyguards.field import control
+from bodyguards.field.air import Air
 from bodyguards.field.testbed import TestbedConfig as BedConfig  # not a test class
 from bodyguards.field.testbed_net import Hosts
 from bodyguards.ros import params
@@ -121,12 +122,12 @@ def test_test_bed_settings_are_checked_and_its_names_fit_the_kernels_limits():
         BedConfig(loss=1.0)
     with pytest.raises(ValueError, match="rate"):
         BedConfig(rate=0.0)
-    hosts = Hosts([f"robot_{k}" for k in range(12)] + ["operator"], rate_kbit=1000, tag="4194304")
-    devices = [h.device for h in hosts.hosts.values()] + list(hosts._hub_ends.values())
+    hosts = Hosts([f"robot_{k}" for k in range(12)] + ["operator"], Air(), tag="4194304")
+    devices = [h.device for h in hosts.hosts.values()]
     assert len(set(devices)) == len(devices) and all(len(d) <= 15 for d in devices)  # IFNAMSIZ - 1
     assert len({h.address for h in hosts.hosts.values()}) == 13
     with pytest.raises(ValueError, match="agents"):
-        Hosts([])
+        Hosts([], Air())
 
 
 def test_a_restart_names_a_robot_of_the_team_and_a_time():

@@ -1,6 +1,7 @@
 """A whole mission on the field test bed (``bodyguards testbed``): tiny_rooms with 2 robots, every
 agent on its own ROS master in its own network namespace, packets only over the field links,
-with 20 % of packets lost on every link that holds and each host's sending capped at 1 Mbit/s;
+with 20 % of packets lost on every link that holds, 50 ms delay each way, each host's sending
+capped at 1 Mbit/s (the air: ``field/air.py``);
 at 30 s every process on robot_1's host is killed (SIGKILL: master, platform, nodes, link) and
 5 s later its launch starts again, its platform where the base had stopped.
 
@@ -8,9 +9,9 @@ The others go on and the operator reaches the goal with no violation; the restar
 gets maps again (whole ones: its link is a new session to its peers); every host ran its own
 master and only its own agent's nodes; every host sent over the radio, maps as deltas far
 smaller than whole maps, and refused nothing but the odd frame a dropped connection cut in two;
-no namespace is left behind. No delay is added: this machine's kernel has no netem (the bed
-says so when asked for one). Needs root and network namespaces; where they cannot be made the
-test is skipped with the reason printed (``pytest -rs``). About two minutes.
+every heartbeat's round trip took at least the delay both ways; no namespace is left behind.
+Needs root, network namespaces and TAP devices; where they cannot be made the test is skipped
+with the reason printed (``pytest -rs``). About two minutes.
 """
 
 from __future__ import annotations
@@ -18,7 +19,6 @@ from __future__ import annotations
 import json
 import os
 import subprocess
-import warnings
 from pathlib import Path
 
 import pytest
@@ -45,10 +45,7 @@ def test_tiny_rooms_reaches_the_goal_with_every_agent_on_its_own_master_over_a_l
     reason = testbed_net.unavailable()
     if reason:
         pytest.skip(reason)
-    no_cap = testbed_net.qdisc_missing("tbf")
-    if no_cap:  # a kernel without the token bucket: the mission still runs, uncapped, and says so
-        warnings.warn(f"test bed without a bandwidth cap: {no_cap}", stacklevel=1)
-    cfg = BedConfig(mission="tiny_rooms", robots=2, seed=0, rate=1.0, loss=0.2, rate_kbit=0.0 if no_cap else 1000.0,
+    cfg = BedConfig(mission="tiny_rooms", robots=2, seed=0, rate=1.0, loss=0.2, rate_kbit=1000.0, delay_ms=50.0,
                     startup_s=15.0, out=str(tmp_path), restart="robot_1@30", down_s=5.0)
     try:
         result = Referee(cfg).run()
@@ -77,3 +74,7 @@ def test_tiny_rooms_reaches_the_goal_with_every_agent_on_its_own_master_over_a_l
         assert any(name.startswith(f"{agent}-field_link") for name in logs)
         assert bed["link_frames_sent"][agent].get("map", 0) > 0, f"{agent} sent no map over the radio"
         assert bed["link_bytes_sent_by_kind"][agent]["map"] < bed["whole_map_bytes"][agent] / 5
+        # each heartbeat's round trip crossed the air twice: at least the delay both ways
+        rtts = [r for r in bed["link_rtt_s"][agent].values() if r == r]
+        assert rtts and min(rtts) >= 2 * cfg.delay_ms / 1000.0, (agent, bed["link_rtt_s"][agent])
+    assert all(bed["air"]["frames"][agent] > 0 for agent in AGENTS)

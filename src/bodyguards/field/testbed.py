@@ -2,7 +2,8 @@
 namespace, packets only through the field links over an emulated radio (``bodyguards testbed``).
 
 The referee (this process, in the machine's own namespace) makes the hosts
-(:mod:`bodyguards.field.testbed_net`), starts ``launch/testbed_agent.launch`` on each (its
+(:mod:`bodyguards.field.testbed_net`) on the air between them (:mod:`bodyguards.field.air`,
+a thread of this process: the delay and each host's sending rate), starts ``launch/testbed_agent.launch`` on each (its
 master, its simulated platform, its robot or operator node, its field link), and then only
 listens on the control channel (:mod:`bodyguards.field.control`): from the true positions the
 platforms report it opens and closes each pair's link by ``eq:com`` on the ground truth, with
@@ -31,6 +32,7 @@ from typing import Dict, List, Optional, Tuple
 
 from bodyguards.agent.names import OPERATOR, is_agent
 from bodyguards.field import control
+from bodyguards.field.air import Air
 from bodyguards.field.radio import NftRadio
 from bodyguards.field.testbed_net import Hosts, kill_all, unavailable
 
@@ -49,7 +51,7 @@ class TestbedConfig:
         rate: simulated seconds per wall-clock second, on every host.
         loss: share of packets lost on a link that holds, in [0, 1).
         rate_kbit: each host's sending capacity [kbit/s]; 0 for none.
-        delay_ms: added delay [ms] (needs the kernel's netem); 0 for none.
+        delay_ms: every frame's one-way delay on the air [ms].
         startup_s: [s] of wall time for the hosts to start before mission time 0.
         out: where the merged ``summary.json`` and each host's folder go.
         restart: ``ROBOT@T``: at mission time T [s] every process on that robot's host is
@@ -66,7 +68,7 @@ class TestbedConfig:
     rate: float = 1.0
     loss: float = 0.2
     rate_kbit: float = 1000.0
-    delay_ms: float = 0.0
+    delay_ms: float = 50.0
     startup_s: float = 20.0
     out: str = "results/testbed"
     restart: str = ""
@@ -75,8 +77,8 @@ class TestbedConfig:
     def __post_init__(self) -> None:
         if not 0.0 <= self.loss < 1.0:
             raise ValueError(f"loss: must be in [0, 1), got {self.loss}")
-        if not self.rate > 0 or self.startup_s < 0 or self.robots < 0:
-            raise ValueError("rate: must be > 0; startup_s, robots: >= 0")
+        if not self.rate > 0 or min(self.startup_s, self.robots, self.rate_kbit, self.delay_ms) < 0:
+            raise ValueError("rate: must be > 0; startup_s, robots, rate_kbit, delay_ms: >= 0")
         self.restart_at()
 
     def restart_at(self) -> Optional[Tuple[str, float]]:
@@ -154,7 +156,8 @@ class Referee:
         self.out.mkdir(parents=True, exist_ok=True)
         channel = control.make_directory(Path(tempfile.mkdtemp(prefix="bg_control_")))
         try:
-            with Hosts(self.agents, self.cfg.rate_kbit, self.cfg.delay_ms) as hosts:
+            air = Air(delay_s=self.cfg.delay_ms / 1000.0, rate_bps=self.cfg.rate_kbit * 1000.0)
+            with Hosts(self.agents, air) as hosts:
                 return self._run_on(hosts, channel)
         finally:
             shutil.rmtree(channel, ignore_errors=True)
@@ -191,7 +194,7 @@ class Referee:
                 if process.poll() is None:
                     process.kill()
             referee.close()
-        return self._summary(status, radio)
+        return self._summary(status, radio, hosts.air)
 
     def _power_cycle(self, launches: Dict[str, subprocess.Popen]) -> Optional[str]:
         """``restart``: cuts the robot's host at its time, starts it again ``down_s`` later.
@@ -260,7 +263,7 @@ class Referee:
             except subprocess.TimeoutExpired:
                 os.killpg(process.pid, signal.SIGKILL)
 
-    def _summary(self, status: str, radio: NftRadio) -> dict:
+    def _summary(self, status: str, radio: NftRadio, air: Air) -> dict:
         """The hosts' summaries merged (see the module's text), written to ``out/summary.json``."""
         hosts = {a: _read_json(self.out / a / "summary.json") for a in self.agents}
         links = {a: _read_json(self.out / a / "link_counts.json") for a in self.agents}
@@ -278,6 +281,9 @@ class Referee:
             "config": asdict(self.cfg),
             "hosts_reported": sorted(a for a, s in hosts.items() if s is not None),
             "radio_link_changes": radio.changes,
+            "air": {"frames": dict(air.counts.frames), "bytes": dict(air.counts.bytes),
+                    "dropped_full_queue": dict(air.counts.dropped_full)},
+            "link_rtt_s": {a: (c or {}).get("rtt_s", {}) for a, c in links.items()},
             "control_refused": self.refused,
             "log": self.log,
             "link_bytes_sent": {a: sum((c or {}).get("bytes_sent", {}).values()) for a, c in links.items()},
@@ -315,13 +321,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--rate", type=float, default=defaults.rate, help="simulated seconds per wall second")
     parser.add_argument("--loss", type=float, default=defaults.loss, help="share lost on links that hold")
     parser.add_argument("--rate-kbit", type=float, default=defaults.rate_kbit, help="each host's cap [kbit/s]")
-    parser.add_argument("--delay-ms", type=float, default=defaults.delay_ms, help="needs netem in the kernel")
+    parser.add_argument("--delay-ms", type=float, default=defaults.delay_ms, help="one-way delay of every frame")
     parser.add_argument("--startup", type=float, default=defaults.startup_s, help="[s] before mission time 0")
     parser.add_argument("--out", default=defaults.out)
     parser.add_argument("--restart", default="", metavar="ROBOT@T",
                         help="kill every process on ROBOT's host at mission time T [s], start it again")
     parser.add_argument("--down", type=float, default=defaults.down_s, help="[s] the restarted host stays dead")
     a = parser.parse_args(argv)
+    # SIGTERM ends the mission as Ctrl-C does: through the clean-up (hosts, processes, air).
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     try:
         cfg = TestbedConfig(a.mission, a.robots, a.seed, a.method, a.rate, a.loss, a.rate_kbit, a.delay_ms,
                             a.startup, a.out, a.restart, a.down)

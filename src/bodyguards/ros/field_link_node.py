@@ -225,6 +225,7 @@ class FieldLinkNode:
         with self.lock:  # each Counter as a plain dict (dataclasses.asdict would count its items again)
             counts = {f.name: (dict(v) if isinstance(v := getattr(self.link.counts, f.name), dict) else v)
                       for f in dataclasses.fields(self.link.counts) if f.name != "last_refusal"}
+            counts["rtt_s"] = {peer: self.link.quality[peer].rtt for peer in self.link.peers}
         path = Path(self.p.counts_out)
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
