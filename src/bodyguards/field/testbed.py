@@ -131,6 +131,10 @@ class Referee:
     """The test bed's referee and radio emulator for one mission (see the module's text)."""
 
     def __init__(self, cfg: TestbedConfig):
+        from bodyguards.strategy.registry import METHODS
+
+        if cfg.method not in METHODS:
+            raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {cfg.method!r}")
         self.cfg = cfg
         self.path, sim = _simulation(cfg)
         self.sim = sim
