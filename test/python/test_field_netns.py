@@ -7,7 +7,8 @@ are dropped as they arrive (the input hook), so the sender learns nothing, as ov
 drop on the output hook fails the send, and TCP resends at once). Heartbeats go by UDP, so under
 30 % random loss the quality reads what the radio delivers, about 0.7; the data (latest-only
 messages over ZeroMQ's TCP) still gets through, late. A cut link loses everything: the quality
-falls to 0 within a window and no data comes; back, both come back by themselves. Needs ``ip``
+falls to 0 within a window and no data comes; back, both come back by themselves, also after
+a cut of a minute (within two of the link's own 5 s windows). Needs ``ip``
 and ``nft`` (tools/system_packages.sh installs them; missing, the tests fail) and root; where
 network namespaces cannot be made (not root, or a sandbox that forbids them) the tests are
 skipped with the reason printed (``pytest -rs``).
@@ -184,3 +185,41 @@ def test_the_radio_opens_and_closes_the_link_from_eq_com_on_the_ground_truth(two
         back = [q for t, q in at if t >= 8.0 + RECOVERY_S]
         assert back and sum(back) / len(back) >= HOLDS, back
         assert lines[-1]["data_age_s"] < 1.0, lines[-1]  # the data flows again, over a new connection
+
+
+def test_a_link_cut_for_a_minute_comes_back_within_two_windows_without_a_restart(two_hosts):
+    """With the field link's own heartbeat period and window (0.5 s, 5 s): a 60 s cut, then both
+    ends hear each other again, eq:com's quality back above one half and the data flowing,
+    within two windows of the link's return; nothing was restarted."""
+    (a, va, a_ip), (b, vb, b_ip) = two_hosts
+    env = {**os.environ, "BODYGUARDS_LINK_KEY": "test-mission-key-0123"}
+    clean_s, cut_s, back_s, window_s = 6.0, 60.0, 14.0, 5.0
+    seconds = clean_s + cut_s + back_s
+    ends = [subprocess.Popen(["ip", "netns", "exec", ns, sys.executable, "-m", "bodyguards.field.probe", "--me", me,
+                              "--bind", f"tcp://{here}:7400", "--peer", f"{peer}=tcp://{there}:7400", "--seconds",
+                              f"{seconds - 1:g}", "--heartbeat", "0.5", "--window", f"{window_s:g}", "--report", "0.5"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+            for ns, me, here, peer, there in ((a, "robot_0", a_ip, "operator", b_ip),
+                                              (b, "operator", b_ip, "robot_0", a_ip))]
+    t0 = time.monotonic()
+    try:
+        time.sleep(clean_s)
+        for ns, dev in ((a, va), (b, vb)):
+            _drop(ns, dev, 100)
+        time.sleep(cut_s)
+        back_at = time.monotonic() - t0
+        for ns, dev in ((a, va), (b, vb)):
+            _drop(ns, dev, 0)
+        outputs = [end.communicate(timeout=60) for end in ends]  # about 160 lines each: the pipe holds them
+    finally:
+        for end in ends:
+            end.kill()
+    for end, (out, err) in zip(ends, outputs):
+        assert end.returncode == 0, err
+        at = [(r["t"] - t0, r) for r in map(json.loads, out.splitlines())]
+        assert max(r["quality"] for t, r in at if clean_s + window_s + 1.0 <= t <= back_at) < 0.1  # cut
+        holds = next((t for t, r in at if t > back_at and r["quality"] >= 0.5), None)
+        flows = next((t for t, r in at if t > back_at + 0.5 and (r["data_age_s"] or 99) < 1.0), None)
+        assert holds is not None and holds - back_at <= 2 * window_s, (holds, back_at)
+        assert flows is not None and flows - back_at <= 2 * window_s, (flows, back_at)
+        assert at[-1][1]["final"] and at[-1][1]["data_age_s"] < 1.0 and at[-1][1]["rejected"] == {}
