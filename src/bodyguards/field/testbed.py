@@ -229,7 +229,8 @@ class Referee:
         folder.mkdir(parents=True, exist_ok=True)
         x, y = self.starts[agent]
         env = {**os.environ, "ROS_MASTER_URI": "http://127.0.0.1:11311", "ROS_HOSTNAME": "127.0.0.1",
-               "ROS_HOME": str(folder / "ros"), "BODYGUARDS_LINK_KEY": bed.key}
+               "ROS_HOME": str(folder / "ros"), "ROS_LOG_DIR": str(folder / "ros" / "log"),
+               "BODYGUARDS_LINK_KEY": bed.key}
         env.pop("ROS_IP", None)
         args = [f"agent:={agent}", f"mission:={self.path}", f"robots:={len(self.agents) - 1}", f"seed:={cfg.seed}",
                 f"method:={cfg.method}", f"rate:={cfg.rate:g}", f"out:={folder}", f"peers:={bed.peers}",
