@@ -34,7 +34,7 @@ from bodyguards.agent.names import OPERATOR, is_agent
 from bodyguards.field import control
 from bodyguards.field.air import Air
 from bodyguards.field.radio import NftRadio
-from bodyguards.field.testbed_net import Hosts, kill_all, unavailable
+from bodyguards.field.testbed_net import Hosts, kill_all, remove_orphans, unavailable
 
 PORT = 7400  # every field link listens here, on its host's radio address
 
@@ -332,7 +332,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--restart", default="", metavar="ROBOT@T",
                         help="kill every process on ROBOT's host at mission time T [s], start it again")
     parser.add_argument("--down", type=float, default=defaults.down_s, help="[s] the restarted host stays dead")
+    parser.add_argument("--clean", action="store_true",
+                        help="only remove what test beds whose referee was killed left behind, and exit")
     a = parser.parse_args(argv)
+    if a.clean:
+        print("removed: " + (", ".join(remove_orphans()) or "nothing"))
+        return 0
     # SIGTERM ends the mission as Ctrl-C does: through the clean-up (hosts, processes, air).
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     try:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -130,6 +131,20 @@ class Hosts:
         """The bed's namespaces that still exist (none after :meth:`remove`)."""
         names = {h.namespace for h in self.hosts.values()}
         return sorted(ns for ns in _ip("netns", "list", check=False).stdout.split() if ns in names)
+
+
+def remove_orphans() -> List[str]:
+    """Removes the namespaces (and their processes) of test beds whose referee is gone (killed
+    with SIGKILL, say, before it could clean up); returns their names."""
+    pattern = re.compile(rf"^{PREFIX}\d+n(\d+)$")
+    removed = []
+    for ns in _ip("netns", "list", check=False).stdout.split():
+        match = pattern.match(ns)
+        if match and not os.path.exists(f"/proc/{match.group(1)}"):
+            kill_all(ns)
+            _ip("netns", "del", ns, check=False)
+            removed.append(ns)
+    return removed
 
 
 def kill_all(namespace: str, grace_s: float = 3.0, signals=(signal.SIGTERM, signal.SIGKILL)) -> None:
