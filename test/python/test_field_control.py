@@ -160,3 +160,22 @@ def test_a_restarted_platform_stands_where_its_base_stopped_at_the_mission_time_
         hosting.restart(world, [50.0, -100.0, -100.0])
     with pytest.raises(params.ParamError, match=r"~resume: .*only a robot's platform"):
         Hosting(["operator"], AGENTS).restart(world, [1.0, *where])
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="needs root to make network namespaces")
+def test_clean_removes_only_the_namespaces_of_beds_whose_referee_is_gone():
+    import subprocess
+
+    from bodyguards.field.testbed_net import remove_orphans
+
+    dead = 4194304 + 1  # above the kernel's largest pid: no such process
+    orphan, alive = f"bgtb0n{dead}", f"bgtb0n{os.getpid()}"
+    for ns in (orphan, alive):
+        subprocess.run(["ip", "netns", "add", ns], check=True)
+    try:
+        assert orphan in remove_orphans()
+        listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+        assert orphan not in listed and alive in listed
+    finally:
+        for ns in (orphan, alive):
+            subprocess.run(["ip", "netns", "del", ns], capture_output=True)

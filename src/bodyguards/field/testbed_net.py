@@ -127,11 +127,6 @@ class Hosts:
                 _ip("netns", "del", ns, check=False)
         self.air.stop()
 
-    def left_behind(self) -> List[str]:
-        """The bed's namespaces that still exist (none after :meth:`remove`)."""
-        names = {h.namespace for h in self.hosts.values()}
-        return sorted(ns for ns in _ip("netns", "list", check=False).stdout.split() if ns in names)
-
 
 def remove_orphans() -> List[str]:
     """Removes the namespaces (and their processes) of test beds whose referee is gone (killed
