@@ -17,6 +17,7 @@ LAUNCH = Path(__file__).resolve().parents[2] / "launch"
 ARGS = {
     "platform_nav.launch": ["name:=robot_0"],
     "sim_robot.launch": ["index:=0"],
+    "testbed_agent.launch": ["agent:=robot_0", f"peers:={LAUNCH.parent / 'config' / 'field_peers.yaml'}"],
     "scout_mini.launch": ["slam:=bodyguards", "nav:=bodyguards", "base:=false", "static_laser_tf:=false"],
 }
 
