@@ -151,6 +151,13 @@ class FieldLink:
         self._router.setsockopt(zmq.ROUTER_HANDOVER, 1)  # a peer that reconnects takes its name over at once
         self._router.setsockopt(zmq.MAXMSGSIZE, config.max_frame_bytes)
         self._router.setsockopt(zmq.RCVHWM, 4 * config.send_hwm * max(1, len(peers)))
+        dead_ms = int(config.dead_after * 1000)
+        # A connection whose greeting is lost (ZeroMQ waits 30 s by default) or whose segments go
+        # unacknowledged longer than dead_after (TCP's backed-off retransmissions) is dropped,
+        # and the peer's next attempt is a fresh one: a lossy radio otherwise leaves a link mute
+        # for seconds after it is back (seen once under 30 % loss and a cut on a loaded machine).
+        for option in (zmq.HANDSHAKE_IVL, zmq.TCP_MAXRT):
+            self._router.setsockopt(option, dead_ms)
         self._router.bind(address)
         self.address = self._router.getsockopt_string(zmq.LAST_ENDPOINT)
         try:
@@ -161,11 +168,11 @@ class FieldLink:
         self._dealers: Dict[str, zmq.Socket] = {}
         for name, peer_address in peers.items():
             dealer = self._context.socket(zmq.DEALER)
-            dead_ms = int(config.dead_after * 1000)
             for option, value in ((zmq.LINGER, 0), (zmq.IMMEDIATE, 1), (zmq.SNDHWM, config.send_hwm),
                                   (zmq.RECONNECT_IVL, 100), (zmq.RECONNECT_IVL_MAX, 1000),
                                   (zmq.HEARTBEAT_IVL, dead_ms // 3), (zmq.HEARTBEAT_TIMEOUT, dead_ms),
-                                  (zmq.HEARTBEAT_TTL, dead_ms), (zmq.CONNECT_TIMEOUT, dead_ms)):
+                                  (zmq.HEARTBEAT_TTL, dead_ms), (zmq.CONNECT_TIMEOUT, dead_ms),
+                                  (zmq.HANDSHAKE_IVL, dead_ms), (zmq.TCP_MAXRT, dead_ms)):
                 dealer.setsockopt(option, value)
             dealer.setsockopt(zmq.IDENTITY, me.encode())
             dealer.connect(peer_address)
