@@ -62,3 +62,13 @@ def test_bad_settings_and_runt_frames_are_refused():
     with pytest.raises(ValueError):
         Air(queue_s=0.0)
     assert not medium().send("a", b"\x00" * 10, now=0.0)
+
+
+def test_a_port_whose_device_is_gone_is_given_up_not_a_crash():
+    import os
+
+    air = medium()
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    os.close(write_end)
+    assert air._read("a", read_end) is False  # EBADF, as a TAP port answers once its namespace is deleted

@@ -31,6 +31,8 @@ _TUNSETIFF = 0x400454CA
 _IFF_TAP = 0x0002
 _IFF_NO_PI = 0x1000
 _BROADCAST_BIT = 0x01  # the group bit of a destination MAC's first byte
+# A port whose device is gone (its namespace deleted) or going answers with one of these.
+_GONE = (errno.EBADF, errno.EIO, errno.EBADFD)
 
 
 @dataclass
@@ -105,18 +107,20 @@ class Air:
             wait = min(0.05, max(0.0, self._in_flight[0][0] - now)) if self._in_flight else 0.05
             ready, _, _ = select.select(list(by_fd), [], [], wait)
             for fd in ready:
-                self._read(by_fd[fd], fd)
+                if not self._read(by_fd[fd], fd):
+                    del by_fd[fd]  # its device is gone: nothing more comes from it
             self._deliver(time.monotonic())
 
-    def _read(self, host: str, fd: int) -> None:
+    def _read(self, host: str, fd: int) -> bool:
+        """Takes every frame waiting at ``host``'s port; False once the port is gone."""
         while True:
             try:
                 frame = os.read(fd, 65536)
             except BlockingIOError:
-                return
+                return True
             except OSError as err:
-                if err.errno in (errno.EBADF, errno.EIO):
-                    return  # the port is closing
+                if err.errno in _GONE:
+                    return False
                 raise
             self.send(host, frame, time.monotonic())
 
@@ -153,5 +157,5 @@ class Air:
             try:
                 os.write(fd, frame)
             except OSError as err:
-                if err.errno not in (errno.EAGAIN, errno.EIO, errno.EBADF):  # a full or gone interface drops it
+                if err.errno != errno.EAGAIN and err.errno not in _GONE:  # a full or gone interface drops it
                     raise

@@ -8,7 +8,7 @@ what arrives at all.
 
 Everything made is removed on leaving the ``with`` block, also after a failure: every process
 still in a namespace is killed first (a namespace lives on while a process holds it), then the
-namespaces, then the air (its TAP devices go with it).
+air stops (its TAP devices go with it), then the namespaces go.
 """
 
 from __future__ import annotations
@@ -116,16 +116,17 @@ class Hosts:
         self.air.start()
 
     def remove(self) -> None:
-        """Kills every process left in the bed's namespaces, removes them, stops the air."""
+        """Kills every process left in the bed's namespaces, stops the air (its TAP devices go),
+        and removes the namespaces."""
         names = [h.namespace for h in self.hosts.values()]
         present = set(_ip("netns", "list", check=False).stdout.split())
         for ns in names:
             if ns in present:
                 kill_all(ns)
+        self.air.stop()
         for ns in names:
             if ns in present:
                 _ip("netns", "del", ns, check=False)
-        self.air.stop()
 
 
 def remove_orphans() -> List[str]:
