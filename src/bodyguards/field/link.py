@@ -14,12 +14,10 @@ them again after any outage, without a restart on either side. Nothing queues wi
 - inbound frames are bounded by ``MAXMSGSIZE`` in ZeroMQ itself and by the wire's size bound.
 
 Every frame is sealed with the mission's key (:mod:`bodyguards.field.wire`); frames that do not
-open are counted by reason and dropped. Heartbeats give each link its quality and round trip
-(:mod:`bodyguards.field.quality`); maps go as deltas (:mod:`bodyguards.field.deltas`).
-Heartbeats go as UDP datagrams (:mod:`bodyguards.field.beacon`), sealed like every frame, so the
-quality reads what the radio delivers: over TCP, under 30 % random loss, a link that still
-delivered most of what was sent read 0 for seconds at a time (TCP's stalls, on the namespace
-test bed).
+open are counted by reason and dropped. Maps go as deltas (:mod:`bodyguards.field.deltas`).
+Heartbeats give each link its quality and round trip (:mod:`bodyguards.field.quality`) and go as
+UDP datagrams (:mod:`bodyguards.field.beacon`), so the quality reads what the radio delivers
+(over TCP, under 30 % loss, it read 0 for seconds at a time: TCP's stalls).
 """
 
 from __future__ import annotations
@@ -120,7 +118,7 @@ class Counts:
     last_refusal: str = ""  # why the latest refused frame was refused (for the node's log)
 
     def refuse(self, reason: str, why: str) -> None:
-        """Counts a refused frame under ``reason`` (a wire reason or ``replay``); ``why`` says more."""
+        """Counts a refused frame under ``reason`` (a wire reason or ``replay``), ``why`` kept."""
         self.rejected[reason] += 1
         self.last_refusal = f"{reason}: {why}"
 
@@ -152,12 +150,10 @@ class FieldLink:
         self._router.setsockopt(zmq.MAXMSGSIZE, config.max_frame_bytes)
         self._router.setsockopt(zmq.RCVHWM, 4 * config.send_hwm * max(1, len(peers)))
         dead_ms = int(config.dead_after * 1000)
-        # A connection whose greeting is lost (ZeroMQ waits 30 s by default) or whose segments go
-        # unacknowledged longer than dead_after (TCP's backed-off retransmissions) is dropped,
-        # and the peer's next attempt is a fresh one: a lossy radio otherwise leaves a link mute
-        # for seconds after it is back (seen once under 30 % loss and a cut on a loaded machine).
-        for option in (zmq.HANDSHAKE_IVL, zmq.TCP_MAXRT):
-            self._router.setsockopt(option, dead_ms)
+        # A lost greeting (30 s by default) or a segment unacknowledged for dead_after drops the
+        # connection: the next attempt is a fresh one, not a link mute for seconds.
+        self._router.setsockopt(zmq.HANDSHAKE_IVL, dead_ms)
+        self._router.setsockopt(zmq.TCP_MAXRT, dead_ms)
         self._router.bind(address)
         self.address = self._router.getsockopt_string(zmq.LAST_ENDPOINT)
         try:
@@ -392,9 +388,8 @@ class FieldLink:
         return self.quality[peer].quality(self.clock())
 
     def data_age(self, peer: str) -> Optional[float]:
-        """[s] since a frame last came from ``peer`` over TCP (the path of maps and packets);
-        None before the first. Heartbeats come by UDP: a link whose quality reads 0 while this
-        stays small has its UDP port blocked somewhere."""
+        """[s] since a frame last came from ``peer`` over TCP (maps and packets; None before the
+        first). A quality of 0 while this stays small: UDP, the heartbeats', is blocked somewhere."""
         heard = self._tcp_heard.get(peer)
         return None if heard is None else self.clock() - heard
 
