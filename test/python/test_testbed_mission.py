@@ -66,6 +66,8 @@ def test_tiny_rooms_reaches_the_goal_with_every_agent_on_its_own_master_over_a_l
     for agent, refused in bed["link_refused"].items():
         assert set(refused) <= {"malformed"} and refused.get("malformed", 0) <= 10, (agent, refused)
     assert bed["radio_link_changes"] >= 2  # the radio opened and closed links as the agents moved
+    radio = [json.loads(line) for line in (tmp_path / "radio.jsonl").read_text().splitlines()]
+    assert len(radio) == bed["radio_link_changes"] and set(radio[-1]["positions"]) == set(AGENTS)
     for agent in AGENTS:
         logs = _node_logs(tmp_path / agent)
         assert "master.log" in logs, f"{agent}: no master of its own"

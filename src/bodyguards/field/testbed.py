@@ -170,7 +170,9 @@ class Referee:
         cfg = self.cfg
         radio = NftRadio({a: (h.namespace, h.address) for a, h in hosts.hosts.items()}, self.sim.truth,
                          self.sim.params.comm_range, cfg.loss)
+        (self.out / "radio.jsonl").unlink(missing_ok=True)
         radio.update(self.positions)
+        self._log_radio(radio)
         peers = self.out / "peers.yaml"
         peers.write_text("".join(f"{a}: tcp://{h.address}:{PORT}\n" for a, h in hosts.hosts.items()))
         referee = control.ControlSocket(channel, control.REFEREE)
@@ -251,8 +253,16 @@ class Referee:
                 self.t = max(self.t, report.t)
             elif report.agent == OPERATOR:
                 status = report.status
-        radio.update(self.positions)
+        if radio.update(self.positions):
+            self._log_radio(radio)
         return status
+
+    def _log_radio(self, radio: NftRadio) -> None:
+        """One line of ``out/radio.jsonl``: when the links changed, where everyone was, which pairs were cut."""
+        line = {"t": self.t, "positions": {a: list(p) for a, p in sorted(self.positions.items())},
+                "cut": sorted(sorted(pair) for pair in radio.blocked)}
+        with open(self.out / "radio.jsonl", "a") as log:
+            log.write(json.dumps(line) + "\n")
 
     def _stop(self, launches: Dict[str, subprocess.Popen], grace_s: float = 30.0) -> None:
         """Waits for each launch to end by itself (its sim_node ends it), then SIGINT, then SIGKILL."""
