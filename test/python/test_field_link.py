@@ -213,3 +213,17 @@ def test_data_age_is_the_time_since_the_peers_last_frame_over_tcp(pair):
     links["a"].send_latest("operator", "pose", b"1")
     _run(links, 0.5, until=lambda g: bool(g["b"]))
     assert 0.0 <= links["b"].data_age("robot_0") < 0.5
+
+
+def test_counts_read_as_plain_json_with_each_refusal_counted_once():
+    import json
+
+    from bodyguards.field.counts import Counts
+
+    counts = Counts()
+    counts.bytes_sent["map"] += 120
+    counts.refuse("auth", "robot_0: bad HMAC")
+    counts.refuse("auth", "robot_0: bad HMAC")
+    out = json.loads(json.dumps(counts.as_dict()))
+    assert out["bytes_sent"] == {"map": 120} and out["rejected"] == {"auth": 2} and "last_refusal" not in out
+    assert counts.last_refusal == "auth: robot_0: bad HMAC"

@@ -32,6 +32,7 @@ import numpy as np
 import zmq
 
 from bodyguards.field.beacon import Beacon
+from bodyguards.field.counts import Counts
 from bodyguards.field.deltas import DeltaReceiver, DeltaSender, Encoded, NeedFullMapError
 from bodyguards.field.quality import LinkQuality, QualityConfig
 from bodyguards.field.sessions import NEW, REPLAY, Sessions
@@ -102,25 +103,6 @@ class _Pending:
     header: Dict
     sent_at: float
     tries: int = 1
-
-
-@dataclass
-class Counts:
-    """Bytes and frames, by kind; refusals by reason."""
-
-    bytes_sent: Counter = field(default_factory=Counter)
-    bytes_received: Counter = field(default_factory=Counter)
-    frames_sent: Counter = field(default_factory=Counter)
-    frames_received: Counter = field(default_factory=Counter)
-    not_sent: Counter = field(default_factory=Counter)  # by kind: the peer not connected, or its queue full
-    rejected: Counter = field(default_factory=Counter)  # by wire reason, or "replay" (an old session's)
-    maps_given_up: int = 0
-    last_refusal: str = ""  # why the latest refused frame was refused (for the node's log)
-
-    def refuse(self, reason: str, why: str) -> None:
-        """Counts a refused frame under ``reason`` (a wire reason or ``replay``), ``why`` kept."""
-        self.rejected[reason] += 1
-        self.last_refusal = f"{reason}: {why}"
 
 
 class FieldLink:

@@ -14,7 +14,6 @@ at) travels with its packets, so a receiver moves them with no tf from another m
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import os
@@ -222,9 +221,8 @@ class FieldLinkNode:
 
     def _write_counts(self) -> None:
         """The link's counts so far as JSON at ``~counts_out`` (replaced whole: a reader never sees half)."""
-        with self.lock:  # each Counter as a plain dict (dataclasses.asdict would count its items again)
-            counts = {f.name: (dict(v) if isinstance(v := getattr(self.link.counts, f.name), dict) else v)
-                      for f in dataclasses.fields(self.link.counts) if f.name != "last_refusal"}
+        with self.lock:
+            counts = self.link.counts.as_dict()
             counts["rtt_s"] = {peer: self.link.quality[peer].rtt for peer in self.link.peers}
         path = Path(self.p.counts_out)
         try:
