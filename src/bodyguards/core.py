@@ -318,6 +318,20 @@ def reveal(grid: GridMap, position: Point, sensor_range: float) -> np.ndarray:
     return _core.reveal(grid._grid, cx, cy, float(sensor_range))
 
 
+def reveal_window(grid: GridMap, position: Point, sensor_range: float,
+                  shift: tuple[int, int] = (0, 0)) -> tuple[slice, slice]:
+    """The rows and columns :func:`reveal` from ``position`` within ``sensor_range`` [m] can
+    mark, moved by ``shift`` ``(dx, dy)`` cells and clipped to the grid: what a scan can change
+    without a pass over the whole mask."""
+    cx, cy = grid.cell_of(position, "position")
+    r = math.ceil(sensor_range / grid.resolution)
+    dx, dy = shift
+    height, width = grid.shape
+    rows = slice(min(height, max(0, cy + dy - r)), min(height, max(0, cy + dy + r + 1)))
+    cols = slice(min(width, max(0, cx + dx - r)), min(width, max(0, cx + dx + r + 1)))
+    return rows, cols
+
+
 def visible_unknown_count(grid: GridMap, position: Point, sensor_range: float) -> int:
     """Unknown cells of :func:`reveal` from ``position`` within ``sensor_range`` [m] [cells].
 

@@ -84,7 +84,8 @@ class GridMap:
     def contains(self, point: Point) -> bool:
         """True when world point ``point`` [m] lies on the map."""
         x, y = self._raw_cell(point)
-        return 0 <= x < self.width and 0 <= y < self.height
+        height, width = self.data.shape
+        return 0 <= x < width and 0 <= y < height
 
     def cell_of(self, point: Point, name: str = "point") -> tuple[int, int]:
         """The ``(x, y)`` cell containing world point ``point`` [m].
@@ -93,7 +94,8 @@ class GridMap:
             ValueError: naming ``name`` when the point is not finite or off the map.
         """
         x, y = self._raw_cell(point, name)
-        if not (0 <= x < self.width and 0 <= y < self.height):
+        height, width = self.data.shape
+        if not (0 <= x < width and 0 <= y < height):
             raise ValueError(
                 f"{name}: point ({point[0]:.3f}, {point[1]:.3f}) m is outside the map "
                 f"[{self.origin[0]:.3f}, {self.origin[0] + self.width * self.resolution:.3f}] x "
@@ -127,14 +129,16 @@ class GridMap:
 
     def _raw_cell(self, point: Point, name: str = "point") -> tuple[int, int]:
         try:
-            px, py = (float(v) for v in point)
+            px, py = point
+            px, py = float(px), float(py)
         except (TypeError, ValueError):
             raise ValueError(f"{name}: expected an (x, y) pair in metres, got {point!r}") from None
-        if not (math.isfinite(px) and math.isfinite(py)):
-            raise ValueError(f"{name}: point ({px}, {py}) is not finite")
-        fx = (px - self.origin[0]) / self.resolution
-        fy = (py - self.origin[1]) / self.resolution
-        if not (abs(fx) < 2**31 and abs(fy) < 2**31):
+        ox, oy = self.origin
+        fx = (px - ox) / self.resolution
+        fy = (py - oy) / self.resolution
+        if not (abs(fx) < 2**31 and abs(fy) < 2**31):  # also false for nan and inf
+            if not (math.isfinite(px) and math.isfinite(py)):
+                raise ValueError(f"{name}: point ({px}, {py}) is not finite")
             raise ValueError(f"{name}: point ({px}, {py}) is far outside the map")
         return math.floor(fx), math.floor(fy)
 

@@ -257,3 +257,42 @@ TEST(LosDiscs, AddsTheSameCellsAsOneDiscAtATime) {
     EXPECT_EQ(unrestricted, unrestricted_together) << "trial " << trial;
   }
 }
+
+TEST(Reveal, IsTheLosDiscPlusTheWallFacesBesideItsFreeCells) {
+  // reveal() checks a sight line through a nearer offset's centre only past that offset; it
+  // must see what addLosDisc() (every line cell by cell) sees, plus the wall faces. Random
+  // rooms, radii up to 16 cells (some wider than the grid), centres anywhere.
+  bodyguards::test::Lcg next(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 6 + static_cast<int>(next() % 50);
+    const int h = 6 + static_cast<int>(next() % 50);
+    std::vector<std::int8_t> cells(static_cast<std::size_t>(w) * h, kFree);
+    const unsigned clutter = 5 + next() % 30;
+    for (auto& c : cells) {
+      const unsigned roll = next() % 100;
+      c = roll < clutter ? kOccupied : (roll < clutter + 15 ? kUnknown : kFree);
+    }
+    const GridView v(cells.data(), w, h, 0.2);
+    const double range = 0.2 * (1 + next() % 16) + (trial % 2 ? 0.05 : 0.0);
+    for (int k = 0; k < 8; ++k) {
+      const Cell c{static_cast<int>(next() % w), static_cast<int>(next() % h)};
+      Mask expected(v.size(), 0);
+      addLosDisc(v, c, range, expected);
+      const Mask disc = expected;
+      const auto seen_free = [&](int x, int y) {
+        return v.contains(x, y) && disc[v.index(x, y)] && !v.isOccupied(v.index(x, y));
+      };
+      const double r2 = (range / 0.2) * (range / 0.2);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const double dx = x - c.x, dy = y - c.y;
+          if (dx * dx + dy * dy > r2 || !v.isOccupied(v.index(x, y)) || disc[v.index(x, y)]) continue;
+          if (seen_free(x + 1, y) || seen_free(x - 1, y) || seen_free(x, y + 1) || seen_free(x, y - 1)) {
+            expected[v.index(x, y)] = 1;
+          }
+        }
+      }
+      EXPECT_EQ(reveal(v, c, range), expected) << "trial " << trial << " centre " << c.x << "," << c.y;
+    }
+  }
+}

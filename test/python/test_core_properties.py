@@ -91,6 +91,21 @@ def test_los_disc_cells_are_within_range_and_in_sight(data, radius_cells):
 
 
 @SETTINGS
+@given(data=st.data(), range_cells=st.floats(0.5, 20.0), shift=st.tuples(st.integers(-3, 3), st.integers(-3, 3)))
+def test_reveal_window_holds_every_cell_a_scan_marks(data, range_cells, shift):
+    # The simulator hands a scan's observation only this window (Knowledge.observe).
+    grid = data.draw(grids())
+    position = grid.center_of(data.draw(cells(grid)))
+    sensor_range = range_cells * grid.resolution
+    rows, cols = core.reveal_window(grid, position, sensor_range, shift)
+    seen = np.roll(core.reveal(grid, position, sensor_range), (shift[1], shift[0]), axis=(0, 1))
+    ys, xs = np.nonzero(seen)
+    moved = (ys - shift[1] >= 0) & (ys - shift[1] < grid.height) & (xs - shift[0] >= 0) & (xs - shift[0] < grid.width)
+    ys, xs = ys[moved], xs[moved]  # np.roll wraps; a shifted scan drops what falls off the map
+    assert ((ys >= rows.start) & (ys < rows.stop) & (xs >= cols.start) & (xs < cols.stop)).all()
+
+
+@SETTINGS
 @given(data=st.data())
 def test_potential_risk_zones_lie_in_known_free_space_near_the_boundary(data):
     grid = data.draw(grids())

@@ -47,7 +47,8 @@ class Knowledge:
         data = np.full(truth.shape, core.UNKNOWN, dtype=np.int8)
         return cls(truth.with_data(data), np.full(truth.shape, -np.inf), np.zeros(truth.shape, bool))
 
-    def observe(self, truth: core.GridMap, seen: np.ndarray, t: float, cleared: Optional[np.ndarray] = None) -> int:
+    def observe(self, truth: core.GridMap, seen: np.ndarray, t: float, cleared: Optional[np.ndarray] = None,
+                window: Optional[Tuple[slice, slice]] = None) -> int:
         """Copies the ground truth into the cells of mask ``seen``; returns newly known cells.
 
         Args:
@@ -55,9 +56,11 @@ class Knowledge:
             seen: cells in sight within sensor range.
             t: the time [s].
             cleared: cells in sight within detection range, if any.
+            window: rows and columns holding every set cell of ``seen`` and ``cleared``
+                (``core.reveal_window``); by default their bounding box is searched for.
         """
         # Only the window around what was seen can change (a scan is a disc of a large grid).
-        win = _window(seen if cleared is None else seen | cleared)
+        win = window if window is not None else _window(seen if cleared is None else seen | cleared)
         seen = seen[win]
         data = self.grid.data[win]
         truth_data = truth.data[win]

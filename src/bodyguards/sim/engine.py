@@ -64,6 +64,9 @@ class Simulation:
         self.config = config or SimConfig()
         self.faults = faults or FaultModel()
         self.adversaries = list(adversaries)
+        # Cells of the static adversaries and the goal: looked up at every scan.
+        self._adversary_cells = [truth.cell_of(a.position) for a in self.adversaries]
+        self._goal_cell = truth.cell_of(params.goal)
         self.start = start
         self.safety = SafetyMonitor(truth, self.adversaries, start)
         self.t = 0.0
@@ -118,7 +121,8 @@ class Simulation:
         cleared = seen if reach == sensor_range else core.reveal(self.truth, view.position, reach)
         shift = cell_shift(self.faults.pose_error(view.index, travelled), self.truth.resolution)
         values, seen_on_map, cleared_on_map = registered_scan(self.truth, seen, cleared, shift)
-        view.knowledge.observe(values, seen_on_map, self.t, cleared_on_map)
+        window = core.reveal_window(self.truth, view.position, sensor_range, shift)
+        view.knowledge.observe(values, seen_on_map, self.t, cleared_on_map, window)
         self._learn_in_sight(robot, cleared, shift)
         self.note_find(view.knowledge)
 
@@ -137,17 +141,14 @@ class Simulation:
         """Detection: an adversary is seen iff its cell is in sight within detection range, the
         same sight rule that marks cells cleared, so a cleared cell never hides one."""
         knowledge = robot.view.knowledge
-        for k, a in enumerate(self.adversaries):
-            if k in knowledge.adversaries:
-                continue
-            ax, ay = self.truth.cell_of(a.position)
-            if cleared[ay, ax]:
+        for k, (a, (ax, ay)) in enumerate(zip(self.adversaries, self._adversary_cells)):
+            if cleared[ay, ax] and k not in knowledge.adversaries:
                 knowledge.learn_adversary(k, self._registered(a, shift), self.t)
 
     def note_find(self, knowledge: Knowledge) -> None:
         """The find time: the first time any robot's map holds the goal's cell."""
         if self.find_time is None:
-            gx, gy = self.truth.cell_of(self.params.goal)
+            gx, gy = self._goal_cell
             if knowledge.grid.data[gy, gx] >= 0:
                 self.find_time = self.t
 

@@ -12,6 +12,8 @@ import math
 import time
 from typing import List, Optional, Sequence, Tuple
 
+import numpy as np
+
 from bodyguards import core
 from bodyguards.agent.names import robot_index
 from bodyguards.agent.strategy_api import AgentView, Plan
@@ -269,6 +271,10 @@ class BodyGuardsRobot:
 
         def given_up_on(point: core.Point) -> bool:
             return any(math.dist(point, q) <= given_up_radius for q in avoid)
+        # The same test for every representative at once (cell centres: never near the radius).
+        reps = np.array([c.frontier.representative for c in costs], dtype=float).reshape(1, -1, 2)
+        gone = np.asarray(avoid, dtype=float).reshape(-1, 1, 2)
+        rep_given_up = (np.hypot(*(reps - gone).T) <= given_up_radius).any(axis=1)
 
         # The operator-freeing rules: while it walks, eq:next-frontier already serves it, and
         # clearing at its feet would keep the robot beside it instead of ahead.
@@ -280,7 +286,7 @@ class BodyGuardsRobot:
         best_cost = math.inf
         current_cost = math.inf
         pinned = {}
-        for c in costs:
+        for c, rep_gone in zip(costs, rep_given_up):
             if not math.isfinite(c.robot_distance):
                 continue
             rep = c.frontier.representative
@@ -289,7 +295,7 @@ class BodyGuardsRobot:
             near = nearest_frontier_cell(targets, c.frontier, operator_position) if freeing else None
             close = freeing and math.dist(near, operator_position) <= self.operator_params.risk_range + 1.0 \
                 and not given_up_on(near)
-            if given_up_on(rep) and not close:
+            if rep_gone and not close:
                 # The representative stays unseen from where the robot got to (a shadow behind a
                 # rock, say), but the rest of the cluster may hold the way on: try its cell
                 # nearest the robot that it has not given up on.
