@@ -12,6 +12,7 @@ from bodyguards import cli
 from bodyguards.agent.knowledge import Knowledge
 from bodyguards.agent.strategy_api import AgentView, MissionParams, OperatorNews, Plan
 from bodyguards.strategy.courier import courier
+from bodyguards.strategy.operator_search import predict_replan
 from bodyguards.strategy.robot import estimate_operator
 from bodyguards.strategy.robot_params import RobotParams
 from conftest import ascii_grid
@@ -50,11 +51,62 @@ def test_a_return_that_found_nobody_predicts_where_the_operator_went_once():
     robot.memory.update(operator_view=knowledge.risk_view(), operator_adversaries=())
     assert estimate_operator(robot, 40.0)[0] == pytest.approx((0.25, 0.25))  # it waits where it was
     strategy = BodyGuardsRobot()
-    assert strategy._predict_replan(robot)  # with the whole corridor known, it walks to the goal
+    assert predict_replan(robot, strategy.operator_params)  # with the whole corridor known, it walks to the goal
     position, rest, _ = estimate_operator(robot, 20.0)  # 5 m along its new path
     assert position == pytest.approx((5.25, 0.25), abs=0.3)
     assert rest and rest[-1] == pytest.approx(params.goal, abs=0.3)
-    assert not strategy._predict_replan(robot)  # one prediction per news: then the news is stale
+    assert not predict_replan(robot, strategy.operator_params)  # one prediction per news: then the news is stale
+
+
+def test_a_robot_whose_news_went_stale_explores_then_looks_for_the_operator():
+    """E14: robots that all missed a waiting operator used to explore until the map was done."""
+    from bodyguards.strategy.operator_search import SEARCH
+    from bodyguards.strategy.robot import BodyGuardsRobot
+
+    corridor = ascii_grid(["........................"] * 5, resolution=0.5)
+    params = MissionParams(goal=(11.75, 0.25), operator_speed=0.5, detection_range=3.0)
+    knowledge = Knowledge.unknown_like(corridor)
+    seen = np.zeros(corridor.shape, bool)
+    seen[:, :12] = True  # the west half known: a frontier is left
+    knowledge.observe(corridor, seen, 0.0, seen)
+    news = OperatorNews(time=10.0, position=(0.25, 0.25), plan=Plan((), "wait", (0.25, 0.25)))
+    robot = AgentView("robot_0", 0, (5.25, 0.25), knowledge, params, operator_news=news)
+    robot.memory.update(operator_view=knowledge.risk_view(), operator_adversaries=(), stale_news=10.0,
+                        stale_since=50.0)
+    strategy = BodyGuardsRobot()
+    explore = strategy._explore(100.0, robot)
+    assert explore.mode == "explore"
+    assert strategy._maybe_return(100.0, robot, explore) is explore  # stale for 50 s: explores on
+    timeout = strategy.params.stale_timeout
+    plan = strategy._maybe_return(50.0 + timeout + 1.0, robot, explore)
+    assert plan.mode == "return" and robot.memory["return_rule"] == SEARCH
+    assert plan.target == pytest.approx((0.25, 0.25))  # where the news saw it waiting
+
+
+def test_a_robot_back_where_nobody_waits_decides_again_on_a_peers_newer_news():
+    """E15: a return goes where the news it began on put the operator; when a peer brought
+    newer news on the way (bench: cave, 3 robots, seed 8), the robot must not wait there and
+    call the news stale."""
+    from bodyguards.strategy.robot import BodyGuardsRobot
+
+    corridor = ascii_grid(["........................"] * 5, resolution=0.5)
+    params = MissionParams(goal=(11.75, 0.25), operator_speed=0.5, detection_range=3.0)
+    knowledge = Knowledge.unknown_like(corridor)
+    seen = np.zeros(corridor.shape, bool)
+    seen[:, :12] = True
+    knowledge.observe(corridor, seen, 0.0, seen)
+    old = OperatorNews(time=10.0, position=(0.25, 0.25), plan=Plan((), "wait", (0.25, 0.25)))
+    arrived = Plan((), "return", (0.25, 0.25))
+    robot = AgentView("robot_0", 0, (0.25, 0.25), knowledge, params, plan=arrived, operator_news=old)
+    robot.memory.update(operator_view=knowledge.risk_view(), operator_adversaries=(), return_news=10.0,
+                        meeting_time=30.0, contact=robot.last_operator_contact)
+    strategy = BodyGuardsRobot()
+    assert strategy.plan(40.0, robot).mode == "wait"  # on the news it came with: wait for the operator
+    robot.operator_news = OperatorNews(time=25.0, position=(4.75, 2.25), plan=Plan((), "wait", (4.75, 2.25)))
+    again = strategy.plan(40.0, robot)
+    assert again.mode != "wait" and "stale_news" not in robot.memory
+    if again.mode == "return":
+        assert robot.memory["return_news"] == 25.0 and again.target != arrived.target
 
 
 def test_a_robot_that_gave_up_on_a_clusters_representative_tries_the_rest_of_the_cluster():

@@ -36,7 +36,7 @@ def estimate_operator(robot: AgentView, t: float) -> Optional[Tuple[core.Point, 
 
     The operator walks the plan of its latest news, or, once a return to that estimate found
     nobody, the plan the robot predicts it made on the map it was given then
-    (``memory["operator_replan"]``, see :meth:`BodyGuardsRobot._predict_replan`).
+    (``memory["operator_replan"]``, see :func:`~bodyguards.strategy.operator_search.predict_replan`).
     """
     news = robot.operator_news
     if news is None:

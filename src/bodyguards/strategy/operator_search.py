@@ -17,6 +17,7 @@ from typing import List, Optional
 from bodyguards import core
 from bodyguards.agent.strategy_api import AgentView, Plan
 from bodyguards.strategy.drive_path import drive_path
+from bodyguards.strategy.operator import OperatorParams, plan_operator
 
 SEARCH = "search"  # ``memory["return_rule"]`` of a return that is a search
 SEEN_M = 1.0  # a place within this distance [m] of one already searched counts as searched
@@ -40,6 +41,30 @@ def search_places(robot: AgentView) -> List[core.Point]:
         if all(math.dist(p, q) > SEEN_M for q in unique):
             unique.append(p)
     return unique
+
+
+def predict_replan(robot: AgentView, operator: OperatorParams) -> bool:
+    """After a return found nobody: the operator's plan on the map it was given, if new.
+
+    The operator's news was sent before it heard the robot's, so it tells the plan the
+    operator had before; with the robot's map it may well have gone elsewhere (a new
+    temporary goal), and waits there for news. The operator's map is modelled as
+    ``memory["operator_view"]``, its planning by ``operator`` (the operator strategy's
+    parameters). Each news gets one such prediction: True when the robot should try again on
+    it (``memory["operator_replan"]``), False when the news is stale.
+    """
+    mem, news = robot.memory, robot.operator_news
+    if news is None or "operator_view" not in mem or mem.get("operator_replan", (None,))[0] == news.time:
+        return False
+    decision = plan_operator(news.position, mem["operator_view"], mem["operator_adversaries"], robot.params.goal,
+                             operator)
+    before = news.plan.target if news.plan.target is not None else news.position
+    if not decision.path or math.dist(decision.target, before) <= 1.5 * robot.knowledge.grid.resolution:
+        return False
+    mem["operator_replan"] = (news.time, tuple(decision.path))
+    mem["next_return_check"] = -math.inf  # look again now, with the new estimate
+    mem.pop("checked_version", None)
+    return True
 
 
 def search_plan(robot: AgentView) -> Optional[Plan]:

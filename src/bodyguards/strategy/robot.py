@@ -21,9 +21,9 @@ from bodyguards.strategy.courier import courier
 from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
 from bodyguards.strategy.holes import fill_unknown_holes
-from bodyguards.strategy.operator import OperatorParams, plan_operator
+from bodyguards.strategy.operator import OperatorParams
 from bodyguards.strategy.operator_estimate import estimate_operator, operator_waiting
-from bodyguards.strategy.operator_search import back_to_start, search_plan
+from bodyguards.strategy.operator_search import back_to_start, predict_replan, search_plan
 from bodyguards.strategy.returns import ReturnParams, optimize_return
 from bodyguards.strategy.ring import is_predecessor
 from bodyguards.strategy.ring_robot import (
@@ -94,28 +94,6 @@ class BodyGuardsRobot:
             mem["operator_adversaries"] = robot.knowledge.adversary_list()
         return True
 
-    def _predict_replan(self, robot: AgentView) -> bool:
-        """After a return found nobody: the operator's plan on the map it was given, if new.
-
-        The operator's news was sent before it heard the robot's, so it tells the plan the
-        operator had before; with the robot's map it may well have gone elsewhere (a new
-        temporary goal), and waits there for news. The operator's map is modelled as
-        ``memory["operator_view"]``. Each news gets one such prediction: True when the robot
-        should try again on it, False when the news is stale for good.
-        """
-        mem, news = robot.memory, robot.operator_news
-        if news is None or "operator_view" not in mem or mem.get("operator_replan", (None,))[0] == news.time:
-            return False
-        decision = plan_operator(news.position, mem["operator_view"], mem["operator_adversaries"], robot.params.goal,
-                                 self.operator_params)
-        before = news.plan.target if news.plan.target is not None else news.position
-        if not decision.path or math.dist(decision.target, before) <= 1.5 * robot.knowledge.grid.resolution:
-            return False
-        mem["operator_replan"] = (news.time, tuple(decision.path))
-        mem["next_return_check"] = -math.inf  # look again now, with the new estimate
-        mem.pop("checked_version", None)
-        return True
-
     @staticmethod
     def _timing(robot: AgentView, kind: str, t0: float) -> None:
         robot.memory.setdefault("timings", {}).setdefault(kind, []).append((time.perf_counter() - t0) * 1e3)
@@ -123,10 +101,18 @@ class BodyGuardsRobot:
     # ---- the plan ------------------------------------------------------------------
     def plan(self, t: float, robot: AgentView) -> Plan:
         """The robot's next plan at time ``t``."""
+        plan = self._plan(t, robot)
+        news = robot.operator_news
+        if plan.mode == "return" and plan is not robot.plan:
+            robot.memory["return_news"] = news.time if news is not None else None
+        return plan
+
+    def _plan(self, t: float, robot: AgentView) -> Plan:
         contacted = self._note_contact(robot)
         mem = robot.memory
         mem.setdefault("start", robot.position)
         plan = robot.plan
+        news = robot.operator_news
         if plan.mode in ("return", "wait") and not contacted and plan.target not in _appointment_points(robot):
             if plan.mode == "return" and courier(t, robot, self.params) is not None:
                 # A peer beside it carries the same news to the operator: explore on instead.
@@ -134,10 +120,17 @@ class BodyGuardsRobot:
                 return self._explore(t, robot)
             if plan.waypoints:
                 return plan
-            if t <= mem.get("meeting_time", -math.inf) + self.params.meeting_timeout:
+            if news is not None and mem.get("return_news", news.time) != news.time:
+                # E15: nobody here, but a peer brought newer news of the operator on the way:
+                # decide again on that news, rather than wait here and call it stale.
+                mem["next_return_check"] = -math.inf
+                mem.pop("checked_version", None)
+            elif t <= mem.get("meeting_time", -math.inf) + self.params.meeting_timeout:
                 return Plan((), "wait", plan.target)
-            if robot.operator_news is not None and not self._predict_replan(robot):
-                mem["stale_news"] = robot.operator_news.time  # nobody came: stop chasing this news
+            elif news is not None and not predict_replan(robot, self.operator_params):
+                if mem.get("stale_news") != news.time:
+                    mem["stale_since"] = t
+                mem["stale_news"] = news.time  # nobody came: stop chasing this news
         if self.params.ring and robot.params.robots >= 2:
             return self._ring_plan(t, robot)
         return self._maybe_return(t, robot, self._explore(t, robot))
@@ -351,8 +344,10 @@ class BodyGuardsRobot:
         if robot.knowledge.version == mem.get("shared_version"):
             return explore  # nothing new to tell
         if mem.get("stale_news") == news.time:
-            # Nobody where the news said; with nothing left to explore, look for the operator.
-            return (search_plan(robot) or explore) if explore.mode == "idle" else explore
+            # Nobody where the news said: explore; with nothing left to, or once the news has
+            # been stale for stale_timeout, look for the operator (E14).
+            searching = explore.mode == "idle" or t - mem["stale_since"] > self.params.stale_timeout
+            return (search_plan(robot) or explore) if searching else explore
         if t < mem.get("next_return_check", -math.inf) and explore.mode != "idle":
             return explore
         if explore.mode != "idle" and courier(t, robot, self.params) is not None:

@@ -43,6 +43,9 @@ class RobotParams:
         one_courier: of robots in contact, only the lowest-index one on its way to the operator
             brings it their (merged) news; the others explore on (:mod:`~bodyguards.strategy.courier`).
         courier_heard: a peer's return counts only if its plan was heard this recently [s].
+        stale_timeout: a robot whose return found nobody explores on; once its news has been
+            stale this long [s], it looks for the operator (E14), so that robots that all
+            missed a waiting operator do not leave it waiting until the map is explored.
         late_allowance: a return may make the robot this late for its next ring meeting [s]
             (its peer waits ``meeting_timeout`` for it); later returns move the meeting only
             when deciding at a meeting (``eq:return-event``).
@@ -60,7 +63,12 @@ class RobotParams:
     ring_update_frontier: bool = True
     ring_operator_first: bool = True
     late_allowance: float = 15.0
+    stale_timeout: float = 120.0
     clear_blockers: bool = True
     free_waiting_only: bool = True
     one_courier: bool = True
     courier_heard: float = 3.0
+
+    def __post_init__(self) -> None:
+        if not self.stale_timeout > 0:
+            raise ValueError(f"stale_timeout: must be > 0 [s] (inf: never), got {self.stale_timeout!r}")
