@@ -40,6 +40,17 @@ class Lcg {
   std::uint32_t state_;
 };
 
+/// A random w x h room, row-major: each cell occupied with @p occupied_pct percent chance,
+/// else unknown with @p unknown_pct, else free (one draw of @p next per cell).
+inline std::vector<std::int8_t> randomCells(Lcg& next, int w, int h, unsigned occupied_pct, unsigned unknown_pct) {
+  std::vector<std::int8_t> cells(static_cast<std::size_t>(w) * h, kFree);
+  for (auto& c : cells) {
+    const unsigned roll = next() % 100;
+    c = roll < occupied_pct ? kOccupied : (roll < occupied_pct + unknown_pct ? kUnknown : kFree);
+  }
+  return cells;
+}
+
 inline int countSet(const Mask& m) {
   int n = 0;
   for (auto v : m) n += v ? 1 : 0;

@@ -234,11 +234,7 @@ TEST(LosDiscs, AddsTheSameCellsAsOneDiscAtATime) {
   for (int trial = 0; trial < 40; ++trial) {
     const int w = 10 + static_cast<int>(next() % 40);
     const int h = 10 + static_cast<int>(next() % 40);
-    std::vector<std::int8_t> cells(static_cast<std::size_t>(w) * h, kFree);
-    for (auto& c : cells) {
-      const unsigned roll = next() % 100;
-      c = roll < 15 ? kOccupied : (roll < 30 ? kUnknown : kFree);
-    }
+    std::vector<std::int8_t> cells = bodyguards::test::randomCells(next, w, h, 15, 15);
     const GridView v(cells.data(), w, h, 0.2);
     Mask free(v.size(), 0);
     for (std::size_t i = 0; i < v.size(); ++i) free[i] = v.isFree(i) ? 1 : 0;
@@ -259,19 +255,15 @@ TEST(LosDiscs, AddsTheSameCellsAsOneDiscAtATime) {
 }
 
 TEST(Reveal, IsTheLosDiscPlusTheWallFacesBesideItsFreeCells) {
-  // reveal() checks a sight line through a nearer offset's centre only past that offset; it
-  // must see what addLosDisc() (every line cell by cell) sees, plus the wall faces. Random
-  // rooms, radii up to 16 cells (some wider than the grid), centres anywhere.
+  // reveal() must see what addLosDisc() sees, plus the wall faces: occupied cells in range
+  // beside a free cell in sight. Random rooms, radii up to 16 cells (some wider than the
+  // grid), centres anywhere.
   bodyguards::test::Lcg next(11);
   for (int trial = 0; trial < 60; ++trial) {
     const int w = 6 + static_cast<int>(next() % 50);
     const int h = 6 + static_cast<int>(next() % 50);
-    std::vector<std::int8_t> cells(static_cast<std::size_t>(w) * h, kFree);
     const unsigned clutter = 5 + next() % 30;
-    for (auto& c : cells) {
-      const unsigned roll = next() % 100;
-      c = roll < clutter ? kOccupied : (roll < clutter + 15 ? kUnknown : kFree);
-    }
+    std::vector<std::int8_t> cells = bodyguards::test::randomCells(next, w, h, clutter, 15);
     const GridView v(cells.data(), w, h, 0.2);
     const double range = 0.2 * (1 + next() % 16) + (trial % 2 ? 0.05 : 0.0);
     for (int k = 0; k < 8; ++k) {
