@@ -6,7 +6,9 @@
 
 Each launch runs `roslaunch bodyguards sim.launch mission:=M robots:=N seed:=S rate:=R exit:=true
 out:=OUT/M_N_S` and is judged by its summary.json (status, safety violations, reach time). One
-line per launch, then `reached K of N launches` (exit status 0 only when all reached safely).
+line per launch (status, reach time, violations, the operator's longest stand-still, wall time),
+then the mean reach time and longest stand-still over the launches that reached, and `reached K
+of N launches` (exit status 0 only when all reached safely).
 Each launch starts its own ROS master on ``--port`` (default: a free port), so that two of these
 or another roslaunch on the same machine never share one. Needs the catkin setup sourced
 (`source build/devel/setup.bash`).
@@ -65,6 +67,33 @@ def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out
     return result
 
 
+def reached_safely(result: dict) -> bool:
+    """The launch reached the goal with no safety violation."""
+    return result.get("status") == "reached" and result.get("safety_violations", 1) == 0
+
+
+def launch_line(mission: str, robots: int, seed: int, result: dict) -> str:
+    """One launch, as printed: status, reach time, violations, longest stand-still, wall time."""
+    reach, stall = result.get("reach_time_s"), result.get("longest_stall_s")
+    return (f"{mission} robots {robots} seed {seed}: {result.get('status')}"
+            f"{f', reach {reach:.1f} s' if reach is not None else ''}"
+            f", violations {result.get('safety_violations', '-')}"
+            f"{f', longest stall {stall:.1f} s' if stall is not None else ''}"
+            f", wall {result.get('wall_s', 0):.0f} s")
+
+
+def totals(results: list) -> str:
+    """The mean reach time and the longest stand-still of the launches that reached safely,
+    and how many reached."""
+    ok = [r for r in results if reached_safely(r)]
+    line = f"reached {len(ok)} of {len(results)} launches"
+    if ok:
+        mean = sum(r["reach_time_s"] for r in ok) / len(ok)
+        stall = max(r.get("longest_stall_s", 0.0) for r in ok)
+        line += f": mean reach {mean:.1f} s, longest stall {stall:.1f} s"
+    return line
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--mission", default="cave")
@@ -77,17 +106,14 @@ def main(argv=None) -> int:
     parser.add_argument("--port", type=int, default=0, help="the launches' ROS master port (0: a free one)")
     args = parser.parse_args(argv)
     port = args.port or free_port()
-    reached = 0
+    results = []
     for seed in args.seeds:
         r = launch(args.mission, args.robots, seed, args.rate, args.platform,
                    args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout, port)
-        ok = r.get("status") == "reached" and r.get("safety_violations", 1) == 0
-        reached += ok
-        reach = r.get("reach_time_s")
-        print(f"{args.mission} robots {args.robots} seed {seed}: {r.get('status')}"
-              f"{f', reach {reach:.1f} s' if reach is not None else ''}"
-              f", violations {r.get('safety_violations', '-')}, wall {r.get('wall_s', 0):.0f} s", flush=True)
-    print(f"reached {reached} of {len(args.seeds)} launches")
+        results.append(r)
+        print(launch_line(args.mission, args.robots, seed, r), flush=True)
+    print(totals(results))
+    reached = sum(reached_safely(r) for r in results)
     return 0 if reached == len(args.seeds) else 1
 
 
