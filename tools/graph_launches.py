@@ -2,13 +2,14 @@
 """Launches the whole ROS graph (sim.launch) once per seed and counts the missions that reach the goal.
 
     tools/graph_launches.py --mission cave --robots 3 --seeds 0-19 [--rate 10] [--platform kinematic]
-                            [--timeout 900] [--out /tmp/graph_launches] [--port P]
+                            [--timeout 900] [--out /tmp/graph_launches] [--port P] [--bag]
 
 Each launch runs `roslaunch bodyguards sim.launch mission:=M robots:=N seed:=S rate:=R exit:=true
-out:=OUT/M_N_S` and is judged by its summary.json (status, safety violations, reach time). One
-line per launch (status, reach time, violations, the operator's longest stand-still, wall time),
-then the mean reach time and longest stand-still over the launches that reached, and `reached K
-of N launches` (exit status 0 only when all reached safely).
+out:=OUT/M_N_S` (with `--bag`, also `bag:=true`: OUT/M_N_S/mission.bag holds every agent's plans,
+modes and poses, to read a stalled launch back) and is judged by its summary.json (status, safety
+violations, reach time). One line per launch (status, reach time, violations, the operator's
+longest stand-still, wall time), then the mean reach time and longest stand-still over the
+launches that reached, and `reached K of N launches` (exit status 0 only when all reached safely).
 Each launch starts its own ROS master on ``--port`` (default: a free port), so that two of these
 or another roslaunch on the same machine never share one. Needs the catkin setup sourced
 (`source build/devel/setup.bash`).
@@ -45,13 +46,20 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def launch_command(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path,
+                   bag: bool = False) -> list:
+    """The roslaunch command line of one launch."""
+    command = ["roslaunch", "bodyguards", "sim.launch", f"mission:={mission}", f"robots:={robots}", f"seed:={seed}",
+               f"rate:={rate:g}", f"platform:={platform}", "exit:=true", f"out:={out}"]
+    return command + (["bag:=true"] if bag else [])
+
+
 def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path, timeout: float,
-           port: int) -> dict:
+           port: int, bag: bool = False) -> dict:
     """One launch; its summary.json, or a status saying why there is none."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").unlink(missing_ok=True)
-    command = ["roslaunch", "bodyguards", "sim.launch", f"mission:={mission}", f"robots:={robots}", f"seed:={seed}",
-               f"rate:={rate:g}", f"platform:={platform}", "exit:=true", f"out:={out}"]
+    command = launch_command(mission, robots, seed, rate, platform, out, bag)
     t0 = time.monotonic()
     try:
         env = {**os.environ, "ROS_MASTER_URI": f"http://localhost:{port}"}
@@ -104,12 +112,13 @@ def main(argv=None) -> int:
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds per launch")
     parser.add_argument("--out", type=Path, default=Path("/tmp/graph_launches"))
     parser.add_argument("--port", type=int, default=0, help="the launches' ROS master port (0: a free one)")
+    parser.add_argument("--bag", action="store_true", help="record each launch's mission.bag (plans, modes, poses)")
     args = parser.parse_args(argv)
     port = args.port or free_port()
     results = []
     for seed in args.seeds:
         r = launch(args.mission, args.robots, seed, args.rate, args.platform,
-                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout, port)
+                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout, port, args.bag)
         results.append(r)
         print(launch_line(args.mission, args.robots, seed, r), flush=True)
     print(totals(results))

@@ -37,3 +37,11 @@ def test_totals_count_only_safe_arrivals():
     line = graph_launches.totals([REACHED, slow, unsafe, {"status": "unreachable"}])
     assert line == "reached 2 of 4 launches: mean reach 600.0 s, longest stall 40.0 s"
     assert graph_launches.totals([{"status": "timeout"}]) == "reached 0 of 1 launches"
+
+
+def test_a_launch_is_sim_launch_with_its_mission_seed_and_bag():
+    out = Path("/tmp/x/cave_3_6")
+    command = graph_launches.launch_command("cave", 3, 6, 10.0, "kinematic", out)
+    assert command == ["roslaunch", "bodyguards", "sim.launch", "mission:=cave", "robots:=3", "seed:=6", "rate:=10",
+                       "platform:=kinematic", "exit:=true", "out:=/tmp/x/cave_3_6"]
+    assert graph_launches.launch_command("cave", 3, 6, 10.0, "kinematic", out, bag=True)[-1] == "bag:=true"
