@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from bodyguards.agent.following import corners, next_goal, remaining
+from bodyguards.agent.following import StandingWatch, corners, next_goal, remaining
 
 STRAIGHT = [(float(x), 0.5) for x in range(1, 6)]
 
@@ -48,3 +48,18 @@ def test_next_goal_keeps_the_current_one_until_close_then_moves_on():
     assert next_goal((3.5, 0.0), path[1:], first, 0.1, 1.0) == (4.0, 4.0)
     assert next_goal((3.9, 3.5), [(4.0, 4.0)], (4.0, 4.0), 0.1, 1.0) == (4.0, 4.0)
     assert next_goal((4.0, 4.0), [], (4.0, 4.0), 0.1, 1.0) is None
+
+
+def test_a_walker_standing_on_a_path_that_walks_is_sent_it_again_once_per_period():
+    watch = StandingWatch(after=5.0)
+    assert not watch.due(0.0, (1.0, 1.0), walking=True)  # its spot, from now
+    assert not watch.due(4.5, (1.0, 1.02), walking=True)  # 2 cm: still standing, not yet 5 s
+    assert watch.due(5.0, (1.0, 1.0), walking=True)  # 5 s on the spot: send the path again
+    assert not watch.due(9.0, (1.0, 1.0), walking=True)  # once per period
+    assert watch.due(10.0, (1.0, 1.0), walking=True)
+    assert not watch.due(11.0, (1.5, 1.0), walking=True)  # it walks: a new spot
+    assert not watch.due(17.0, (1.5, 1.0), walking=False)  # waiting, no path to walk: nothing to send
+    assert not watch.due(23.0, (1.5, 1.0), walking=True)  # walking again: 5 s from now
+    assert watch.due(28.0, (1.5, 1.0), walking=True)
+    with pytest.raises(ValueError, match="after"):
+        StandingWatch(after=0.0)

@@ -146,6 +146,33 @@ def test_walking_round_a_wall_end_through_a_waypoint_is_no_bump():
     assert operator.view.plan.mode == "move" and operator.view.plan.waypoints == ()
 
 
+def test_a_path_planned_from_where_the_operator_was_is_walked_on_from_where_it_is():
+    # The operator node planned from the pose it last heard of, below the wall's end; by the time
+    # the world gets the path the operator has walked round the end. Stepping back to the path's
+    # first point would cross the wall: a bump that stopped it for good (the graph's stall). It
+    # goes straight on to the next point, which its map knows free, instead.
+    w = world()
+    truth = w.sim.truth
+    x, y = _wall_end(truth)
+    r = truth.resolution
+    left, bottom = truth.origin[0] + x * r, truth.origin[1] + y * r
+    planned_at, here, on = (left + 0.4 * r, bottom - 0.1 * r), (left + 1.3 * r, bottom + 0.3 * r), \
+        (left + 1.5 * r, bottom - 0.5 * r)
+    assert not core.segment_passable(truth, here, planned_at, core.Traversal.KNOWN_FREE)
+    assert core.segment_passable(truth, planned_at, on, core.Traversal.KNOWN_FREE)
+    assert core.segment_passable(truth, here, on, core.Traversal.KNOWN_FREE)
+    w.set_operator_map(core.GridMap(truth.data.copy(), r, w.local_geometry("operator").origin), w.frame("operator"))
+    operator = w.sim.operator
+    operator.view.position = here
+    w.set_operator_path([planned_at, on])
+    assert operator.view.plan.waypoints == (on,)
+    w.step(dt=1.0)
+    assert operator.view.position == pytest.approx(on)
+    # Where stepping back is free, the path is walked as sent.
+    w.set_operator_path([here, on])
+    assert operator.view.plan.waypoints == (here, on)
+
+
 def test_robots_see_only_by_their_own_sensing():
     w = world(robots=2)
     w.step()

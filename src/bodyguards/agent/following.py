@@ -108,3 +108,42 @@ def next_goal(position: core.Point, waypoints: Sequence[core.Point], current: Op
     if math.dist(position, goal) <= lookahead and len(goals) > 1:
         return goals[1]
     return goal
+
+
+RESEND_AFTER_S = 5.0  # [s] an agent standing this long on a plan that walks is sent the plan again
+
+
+class StandingWatch:
+    """When to send a plan that walks again: its walker has stood on one spot for ``after`` [s]
+    although the plan still has waypoints (it lost or could not take the path it was sent).
+
+    A node sends a plan only when it changes; a walker that stopped (a simulated operator that
+    bumped into a wall's end, a tablet that missed a message) then stands for good, while the
+    node, and every robot it tells, thinks it walking.
+
+    Args:
+        after: [s], > 0.
+        still: moves shorter than this [m] count as standing.
+    """
+
+    def __init__(self, after: float = RESEND_AFTER_S, still: float = 0.05):
+        if not (math.isfinite(after) and after > 0):
+            raise ValueError(f"after: must be a finite time > 0 [s], got {after!r}")
+        self.after = after
+        self.still = still
+        self._spot: Optional[core.Point] = None
+        self._since = 0.0
+
+    def due(self, t: float, position: Optional[core.Point], walking: bool) -> bool:
+        """True, at most once per ``after``, while the walker stands at ``position`` at time
+        ``t`` [s] with a plan that walks (``walking``)."""
+        if not walking or position is None:
+            self._spot = None
+            return False
+        if self._spot is None or math.dist(position, self._spot) > self.still:
+            self._spot, self._since = position, t
+            return False
+        if t - self._since >= self.after:
+            self._since = t
+            return True
+        return False

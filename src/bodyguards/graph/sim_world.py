@@ -165,9 +165,26 @@ class SimWorld:
             robot.view.plan = Plan((), "idle")
 
     def set_operator_path(self, waypoints: Sequence[core.Point]) -> None:
-        """The operator walks these waypoints [m, world] from where it stands."""
+        """The operator walks these waypoints [m, world] from where it stands.
+
+        The operator node plans from the pose it last heard of, and the operator walks on
+        meanwhile, so the path's first point may lie just behind it. When walking back to it
+        would cross a wall (the operator had just rounded a wall's end), the operator goes
+        straight on to the next point instead, if that way is free on the truth and known free
+        on its own map: stepping back was a bump that stopped it for good while its node, and
+        every robot it told, thought it walking (the graph's stall; docs/ros.md).
+        """
         operator = self.sim.operator
-        operator.view.plan = Plan(tuple(waypoints), "move" if waypoints else "wait")
+        ahead = tuple(waypoints)
+        here = operator.view.position
+        if len(ahead) >= 2 and not self._walkable(here, ahead[0]) and self._walkable(here, ahead[1]) \
+                and core.segment_passable(operator.view.knowledge.grid, here, ahead[1], core.Traversal.KNOWN_FREE):
+            ahead = ahead[1:]
+        operator.view.plan = Plan(ahead, "move" if ahead else "wait")
+
+    def _walkable(self, a: core.Point, b: core.Point) -> bool:
+        """The straight step from ``a`` to ``b`` [m, world] touches only truly free cells."""
+        return core.segment_passable(self.sim.truth, a, b, core.Traversal.KNOWN_FREE)
 
     def set_operator_map(self, grid: core.GridMap, world_from_map: Pose2D) -> None:
         """The operator's own map (for the safety monitor and the summary)."""

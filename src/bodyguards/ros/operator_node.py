@@ -20,6 +20,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from std_msgs.msg import String, Time
 from visualization_msgs.msg import MarkerArray
 
+from bodyguards.agent.following import RESEND_AFTER_S, StandingWatch
 from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
 from bodyguards.graph.limits import PacketLimits, RejectCounter
@@ -49,6 +50,7 @@ class OperatorNodeParams:
     limits: PacketLimits
     diagnostics_period: float
     tablet: str  # "[HOST:]PORT" of the tablet page; "" serves none
+    resend_after: float  # [s] standing this long on a path that walks: the path goes out again
 
 
 def read_params() -> OperatorNodeParams:
@@ -65,6 +67,7 @@ def read_params() -> OperatorNodeParams:
         limits=params.packet_limits(),
         diagnostics_period=params.diagnostics_period(),
         tablet=params.get("tablet", "", str),
+        resend_after=params.get("resend_after", RESEND_AFTER_S, float, minimum=0.01),
     )
 
 
@@ -84,6 +87,7 @@ class OperatorNode:
         # Before any subscriber: packet callbacks hand packets to the tablet.
         self.tablet = self._start_tablet(p.tablet, local.robots, p.runtime.contact_timeout)
         self._paused = False
+        self.standing = StandingWatch(p.resend_after)
         latched = {"queue_size": 1, "latch": True}
         self.pub_map = rospy.Publisher("map", OccupancyGrid, **latched)
         self.pub_safe = rospy.Publisher("safe_map", OccupancyGrid, **latched)
@@ -160,7 +164,10 @@ class OperatorNode:
                 self._publish_maps(t)  # before the path that may lead into the new space
             new_plan = self.runtime.plan(t)
             held = self._hold_changed()
-            if self.runtime.view is not None and (held or (new_plan is not None and not self._paused)):
+            # Sent on change, and again to an operator that stands on a path that walks.
+            stuck = self.runtime.view is not None and self.standing.due(
+                t, self.runtime.position, bool(self.runtime.view.plan.waypoints) and not self._paused)
+            if self.runtime.view is not None and (held or stuck or (new_plan is not None and not self._paused)):
                 self._publish_plan(t)
             if self.tablet is not None and self.runtime.view is not None:
                 self.tablet.publish(t, self.runtime.view, self.runtime.contacts(t))
