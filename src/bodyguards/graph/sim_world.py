@@ -17,11 +17,10 @@ metrics). Nothing here moves a robot, routes a goal or senses a map for it then;
 still detects adversaries from the robots' true poses, walks the operator and runs the
 safety monitor and the mission's end.
 
-Faults are the engine's (:mod:`bodyguards.sim.faults`, from the simulation's fault model): a
-robot fails at its time (it stops, senses nothing and its navigation goal ends aborted; who
-stops its radio is the comm relay's business, :meth:`SimWorld.failed` says whom), and a
-world-moved robot's scans carry the pose and range noise. A mission whose robots have all
-failed ends ``stranded`` as in the embedded simulator.
+Faults are the engine's (:mod:`bodyguards.sim.faults`): a robot fails at its time (it stops,
+senses nothing, its navigation goal ends aborted; the comm relay stops its radio, told whom by
+:meth:`SimWorld.failed`), a world-moved robot's scans carry the pose and range noise, and a
+mission whose robots have all failed ends ``stranded``.
 """
 
 from __future__ import annotations
@@ -165,20 +164,15 @@ class SimWorld:
             robot.view.plan = Plan((), "idle")
 
     def set_operator_path(self, waypoints: Sequence[core.Point]) -> None:
-        """The operator walks these waypoints [m, world] from where it stands.
-
-        The operator node plans from the pose it last heard of, and the operator walks on
-        meanwhile, so the path's first point may lie just behind it. When walking back to it
-        would cross a wall (the operator had just rounded a wall's end), the operator goes
-        straight on to the next point instead, if that way is free on the truth and known free
-        on its own map: stepping back was a bump that stopped it for good while its node, and
-        every robot it told, thought it walking (the graph's stall; docs/ros.md).
-        """
-        operator = self.sim.operator
-        ahead = tuple(waypoints)
-        here = operator.view.position
+        """The operator walks these waypoints [m, world] from where it stands. Its node planned
+        them from the pose it last heard of: when the step back to the first point would cross a
+        wall (the operator has just rounded a wall's end; a bump stopped it for good, the graph's
+        stall, docs/ros.md), it goes straight on to the second, if that step is free on the truth
+        and known free on its own map."""
+        operator, ahead = self.sim.operator, tuple(waypoints)
+        here, known = operator.view.position, operator.view.knowledge.grid
         if len(ahead) >= 2 and not self._walkable(here, ahead[0]) and self._walkable(here, ahead[1]) \
-                and core.segment_passable(operator.view.knowledge.grid, here, ahead[1], core.Traversal.KNOWN_FREE):
+                and core.segment_passable(known, here, ahead[1], core.Traversal.KNOWN_FREE):
             ahead = ahead[1:]
         operator.view.plan = Plan(ahead, "move" if ahead else "wait")
 
@@ -302,19 +296,15 @@ class SimWorld:
 
     def _move(self, agent: Agent, dt: float) -> bool:
         """Moves ``agent`` one step; an agent never passes through a true obstacle (False then).
-
-        The step is checked along the way it went: from where the agent stood through each
-        waypoint it passed to where it stopped. (The straight chord from start to stop cuts the
-        corner at a waypoint, and beside the end of a wall it crosses the wall.)
-        """
+        The step is checked along the way it went, through each waypoint it passed (the chord
+        from start to stop cuts the corner at a waypoint, beside a wall's end through the wall)."""
         before = agent.view.position
         heading, distance, plan = agent.heading, agent.distance, agent.view.plan
         self.sim.move(agent, dt)
         after = agent.view.position
         passed = plan.waypoints[:len(plan.waypoints) - len(agent.view.plan.waypoints)]
         walked = [before, *passed, after]
-        if after != before and not all(core.segment_passable(self.sim.truth, a, b, core.Traversal.KNOWN_FREE)
-                                       for a, b in zip(walked, walked[1:])):
+        if after != before and not all(self._walkable(a, b) for a, b in zip(walked, walked[1:])):
             agent.view.position, agent.heading, agent.distance, agent.view.plan = before, heading, distance, plan
             if agent.view.index >= 0:
                 self._bump(agent)
