@@ -127,16 +127,22 @@ def _wall_end(truth: core.GridMap) -> tuple:
     raise AssertionError("no wall end in the truth")
 
 
+def _round_a_wall_end(truth: core.GridMap) -> tuple:
+    """Points [m] round a wall's end (:func:`_wall_end`): below left of it, the corner below
+    right, beside it on the right, and below that again."""
+    x, y = _wall_end(truth)
+    r = truth.resolution
+    left, bottom = truth.origin[0] + x * r, truth.origin[1] + y * r
+    return ((left + 0.4 * r, bottom - 0.1 * r), (left + 1.05 * r, bottom - 0.05 * r),
+            (left + 1.3 * r, bottom + 0.3 * r), (left + 1.5 * r, bottom - 0.5 * r))
+
+
 def test_walking_round_a_wall_end_through_a_waypoint_is_no_bump():
     # The step runs from below the wall's end through a waypoint past it; the straight chord
     # from start to stop crosses the wall's cell, the path walked does not.
     w = world()
     truth = w.sim.truth
-    x, y = _wall_end(truth)
-    r = truth.resolution
-    left, bottom = truth.origin[0] + x * r, truth.origin[1] + y * r
-    start, corner, stop = (left + 0.4 * r, bottom - 0.1 * r), (left + 1.05 * r, bottom - 0.05 * r), \
-        (left + 1.3 * r, bottom + 0.3 * r)
+    start, corner, stop, _ = _round_a_wall_end(truth)
     assert not core.segment_passable(truth, start, stop, core.Traversal.KNOWN_FREE)
     operator = w.sim.operator
     operator.view.position = start
@@ -153,11 +159,8 @@ def test_a_path_planned_from_where_the_operator_was_is_walked_on_from_where_it_i
     # goes straight on to the next point, which its map knows free, instead.
     w = world()
     truth = w.sim.truth
-    x, y = _wall_end(truth)
     r = truth.resolution
-    left, bottom = truth.origin[0] + x * r, truth.origin[1] + y * r
-    planned_at, here, on = (left + 0.4 * r, bottom - 0.1 * r), (left + 1.3 * r, bottom + 0.3 * r), \
-        (left + 1.5 * r, bottom - 0.5 * r)
+    planned_at, _, here, on = _round_a_wall_end(truth)
     assert not core.segment_passable(truth, here, planned_at, core.Traversal.KNOWN_FREE)
     assert core.segment_passable(truth, planned_at, on, core.Traversal.KNOWN_FREE)
     assert core.segment_passable(truth, here, on, core.Traversal.KNOWN_FREE)

@@ -164,11 +164,12 @@ class OperatorNode:
                 self._publish_maps(t)  # before the path that may lead into the new space
             new_plan = self.runtime.plan(t)
             held = self._hold_changed()
-            # Sent on change, and again to an operator that stands on a path that walks.
-            stuck = self.runtime.view is not None and self.standing.due(
-                t, self.runtime.position, bool(self.runtime.view.plan.waypoints) and not self._paused)
-            if self.runtime.view is not None and (held or stuck or (new_plan is not None and not self._paused)):
-                self._publish_plan(t)
+            if self.runtime.view is not None:
+                # Sent on change, and again to an operator that stands on a path that walks.
+                walking = bool(self.runtime.view.plan.waypoints) and not self._paused
+                stuck = self.standing.due(t, self.runtime.position, walking)
+                if held or stuck or (new_plan is not None and not self._paused):
+                    self._publish_plan(t)
             if self.tablet is not None and self.runtime.view is not None:
                 self.tablet.publish(t, self.runtime.view, self.runtime.contacts(t))
             if view is not None:
