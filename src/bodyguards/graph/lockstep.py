@@ -24,11 +24,15 @@ class LockstepConfig:
     Attributes:
         lockstep: step in lockstep with the agents (kinematic platform; stage_sim owns its clock).
         lockstep_lead: [s] of mission time the clock may run ahead of an agent's last finished tick.
+            Below the agents' tick (0.5 s) and the step, so the clock steps on from ``t`` only
+            once every agent has finished its tick at ``t``: every decision is applied in the
+            step it was made for, as in the embedded simulator (at 1.0 s the agents could lag
+            two steps, which at ``rate:=10`` is all of ROS's latency; docs/ros.md: parity).
         lockstep_wait: [s] of wall time an agent may stay silent before the clock goes on without it.
     """
 
     lockstep: bool = True
-    lockstep_lead: float = 1.0
+    lockstep_lead: float = 0.25
     lockstep_wait: float = 2.0
 
     def __post_init__(self) -> None:
