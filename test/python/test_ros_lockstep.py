@@ -38,3 +38,13 @@ def test_agent_ticks_keep_each_agents_latest_tick():
     ticks.heard("operator", 6.0, 100.1)
     assert ticks.waiting(6.5, 100.2) == ["robot_0"]
     assert ticks.waiting(6.0, 100.2) == []
+
+
+def test_by_default_the_clock_steps_on_from_a_time_only_once_every_agent_has_finished_its_tick_there():
+    # Agents tick every 0.5 s of ROS time; a lead of a whole tick let them act a step late, which
+    # at rate:=10 was most of what ROS added to the graph's reach times (docs/ros.md: parity).
+    default = LockstepConfig()
+    ticks = {"operator": (10.0, 100.0), "robot_0": (9.5, 100.0)}
+    assert waiting_for(ticks, 10.0, 100.1, default) == ["robot_0"]  # one tick behind holds the clock
+    ticks["robot_0"] = (10.0 - 1e-9, 100.1)  # its tick at 10 s, as a ROS stamp rounds it
+    assert waiting_for(ticks, 10.0, 100.1, default) == []
