@@ -2,7 +2,7 @@
 
 import pytest
 
-from bodyguards.graph.lockstep import AgentTicks, LockstepConfig, waiting_for
+from bodyguards.graph.lockstep import AgentTicks, LockstepConfig, wait_until_up, waiting_for
 
 CONFIG = LockstepConfig(lockstep_lead=1.0, lockstep_wait=2.0)
 
@@ -48,3 +48,32 @@ def test_by_default_the_clock_steps_on_from_a_time_only_once_every_agent_has_fin
     assert waiting_for(ticks, 10.0, 100.1, default) == ["robot_0"]  # one tick behind holds the clock
     ticks["robot_0"] = (10.0 - 1e-9, 100.1)  # its tick at 10 s, as a ROS stamp rounds it
     assert waiting_for(ticks, 10.0, 100.1, default) == []
+
+
+class _Sub:
+    """A tick subscription that connects at wall time ``at``."""
+
+    def __init__(self, clock, at):
+        self.clock, self.at = clock, at
+
+    def get_num_connections(self):
+        return int(self.clock() >= self.at)
+
+
+def _fake_clock():
+    now = [100.0]
+    return (lambda: now[0]), (lambda dt: now.__setitem__(0, now[0] + dt))
+
+
+def test_the_first_step_waits_for_a_node_that_comes_up_late_and_names_one_that_never_does():
+    # A cave launch stood 627 s: operator_node came up ten mission seconds after the robots,
+    # dropped their first packets, and heard nobody until a robot ran out of frontiers.
+    clock, sleep = _fake_clock()
+    subs = {"robot_0": _Sub(clock, 0.0), "operator": _Sub(clock, 101.5)}
+    assert wait_until_up(subs, LockstepConfig(), clock, sleep) == []
+    assert 101.5 <= clock() < 101.6  # it went on as soon as the operator was up
+    subs["robot_1"] = _Sub(clock, 1e9)
+    start = clock()
+    assert wait_until_up(subs, LockstepConfig(lockstep_start=3.0), clock, sleep) == ["robot_1"]
+    assert 3.0 <= clock() - start < 3.1
+    assert wait_until_up(subs, LockstepConfig(lockstep=False), clock, sleep) == []

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from dataclasses import dataclass
-from typing import Dict, List, Tuple
+from typing import Any, Callable, Dict, List, Tuple
 
 
 @dataclass(frozen=True)
@@ -29,14 +30,19 @@ class LockstepConfig:
             step it was made for, as in the embedded simulator (at 1.0 s the agents could lag
             two steps, which at ``rate:=10`` is all of ROS's latency; docs/ros.md: parity).
         lockstep_wait: [s] of wall time an agent may stay silent before the clock goes on without it.
+        lockstep_start: [s] of wall time the mission's first step waits for every agent node to be
+            up (connected on its tick topic). A node that starts a second late at ``rate:=10``
+            misses ten seconds of mission: the team's first exchange, which for the operator can
+            be all the news it gets until a robot runs out of frontiers (a cave launch stood 627 s).
     """
 
     lockstep: bool = True
     lockstep_lead: float = 0.25
     lockstep_wait: float = 2.0
+    lockstep_start: float = 10.0
 
     def __post_init__(self) -> None:
-        for name in ("lockstep_lead", "lockstep_wait"):
+        for name in ("lockstep_lead", "lockstep_wait", "lockstep_start"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0 [s], got {getattr(self, name)}")
 
@@ -54,6 +60,25 @@ def waiting_for(ticks: Dict[str, Tuple[float, float]], now: float, wall: float, 
         return []
     return sorted(name for name, (stamp, heard) in ticks.items()
                   if stamp < now - config.lockstep_lead and wall - heard < config.lockstep_wait)
+
+
+def wait_until_up(ticks: Dict[str, Any], config: LockstepConfig, clock: Callable[[], float] = time.monotonic,
+                  sleep: Callable[[float], None] = time.sleep) -> List[str]:
+    """Waits up to ``config.lockstep_start`` wall seconds until every agent node is up.
+
+    Args:
+        ticks: per agent, what hears its ticks (a ``rospy.Subscriber``): up once its
+            ``get_num_connections()`` is positive.
+
+    Returns:
+        the agents still not up when it stopped waiting (none without lockstep).
+    """
+    deadline = clock() + config.lockstep_start
+    missing = [n for n, sub in ticks.items() if config.lockstep and sub.get_num_connections() == 0]
+    while missing and clock() < deadline:
+        sleep(0.01)
+        missing = [n for n in missing if ticks[n].get_num_connections() == 0]
+    return missing
 
 
 class AgentTicks:

@@ -18,8 +18,8 @@ It is also the fault injector of the simulated world (the mission's ``faults:``,
 a robot that fails stops where it is (on the kinematic platform here, on the Stage-style one
 stage_sim stops it), its ``move_base`` goals are aborted, and ``/mission/failed_robots``
 (latched) tells stage_sim and the comm relay, which carries nothing from or to it from then on.
-Pose and range noise act on the kinematic platform's sensing, as in the embedded simulator
-(on the Stage-style one stage_sim's ``~pose_noise`` drifts each robot's odometry instead).
+Pose and range noise act on the kinematic platform's sensing (on the Stage-style one
+stage_sim's ``~pose_noise`` drifts each robot's odometry instead).
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ from bodyguards import core
 from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.names import OPERATOR, robot_index
 from bodyguards.graph import briefing
-from bodyguards.graph.lockstep import AgentTicks
+from bodyguards.graph.lockstep import AgentTicks, wait_until_up
 from bodyguards.graph.planning_times import add_report, check_report
 from bodyguards.graph.sim_world import PlannedElsewhere, SimWorld
 from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
@@ -129,8 +129,8 @@ class SimNode:
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
         else:
-            for name in [n for n in [*self.names, OPERATOR] if self.hosting.hosts(n)]:
-                rospy.Subscriber(f"/{name}/tick", Time, self.on_tick, callback_args=name, queue_size=4)
+            self.tick_subs = {n: rospy.Subscriber(f"/{n}/tick", Time, self.on_tick, callback_args=n, queue_size=4)
+                              for n in [*self.names, OPERATOR] if self.hosting.hosts(n)}
         # The briefing last: the robot and operator nodes start planning (and driving) on it.
         rospy.set_param(params.BRIEFING_NS, briefing.to_dict(sim.params))
         self._publish_clock()
@@ -159,8 +159,7 @@ class SimNode:
                 continue  # stage_sim places robot_i/map, the mapper robot_i/odom in it
             frame = self.world.frame(name)
             out.append(convert.transform_msg(self.p.world_frame, f"{name}/map", (frame.x, frame.y, frame.yaw), stamp))
-            if name != "operator":
-                # perfect localisation
+            if name != "operator":  # perfect localisation
                 out.append(convert.transform_msg(f"{name}/map", f"{name}/odom", (0.0, 0.0, 0.0), stamp))
         self.tf_static.sendTransform(out)
 
@@ -198,9 +197,8 @@ class SimNode:
     def on_event(self, msg: CommEvent) -> None:
         """A communication event the relay saw (for the summary's counts)."""
         with self.lock:
-            agents = (*msg.agents, "", "")[:2]
-            self.world.add_event(msg.header.stamp.to_sec() - self.clock_offset, msg.kind, agents,
-                                 convert.xy(msg.position))
+            t, agents = msg.header.stamp.to_sec() - self.clock_offset, (*msg.agents, "", "")[:2]
+            self.world.add_event(t, msg.kind, agents, convert.xy(msg.position))
 
     def on_counts(self, msg: LinkCounts) -> None:
         """The relay's running totals: its lost delivery attempts are the lost exchanges."""
@@ -321,6 +319,8 @@ class SimNode:
         status = self.world.start()
         if self.stage:
             return self._run_on_clock(status)
+        for name in [] if status else wait_until_up(self.tick_subs, self.p.lockstep):  # or they miss the first exchange
+            rospy.logwarn("sim_node: starting without %s: not up within ~lockstep_start", name)
         next_wall = self.hosting.schedule_start() + self.world.sim.t / self.p.rate  # one schedule on the bed
         time.sleep(max(0.0, next_wall - time.monotonic()))
         period = self.p.dt / self.p.rate

@@ -77,7 +77,7 @@ def read_params() -> SimNodeParams:
         fail=params.get("fail", "", str),
         pose_noise=params.get("pose_noise", -1.0, float),
         range_noise=params.get("range_noise", -1.0, float),
-        lockstep=params.read_config(LockstepConfig, ("lockstep", "lockstep_lead", "lockstep_wait")),
+        lockstep=params.read_config(LockstepConfig, ("lockstep", "lockstep_lead", "lockstep_wait", "lockstep_start")),
         agents=_names(params.get("agents", [], list)),
         control_dir=params.get("control_dir", "", str),
         start_wall=params.get("start_wall", 0.0, float, minimum=0.0),
