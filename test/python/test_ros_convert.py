@@ -6,6 +6,7 @@ devel space, which ``make build`` links into the venv).
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import math
 
@@ -101,3 +102,19 @@ def test_grids_and_poses_convert_both_ways():
     np.testing.assert_array_equal(back.data, grid.data)
     assert back.origin == pytest.approx(grid.origin)
     assert convert.quaternion_yaw(convert.yaw_quaternion(2.5)) == pytest.approx(2.5)
+
+
+def test_a_packet_that_comes_before_the_nodes_clock_waits_for_it(monkeypatch):
+    # A node that has not heard /clock yet reads ROS time 0; judged against it, the robots' first
+    # packets (stamped 5-10 s) were all "from the future", and an operator that came up late
+    # lost the team's first exchange (docs/ros.md: the second stall).
+    from bodyguards.graph.limits import PacketLimits, RejectCounter
+    from bodyguards.ros import diagnostics
+    reads = iter([0.0, 0.0, 0.0, 11.0])
+    monkeypatch.setattr(diagnostics.rospy, "get_time", lambda: next(reads, 11.0))
+    sent = dataclasses.replace(packet(), stamp=10.5)
+    got, rejects = [], RejectCounter()
+    diagnostics.take_packet(wire(convert.packet_msg(sent)), "/operator/packets_in", PacketLimits(), rejects,
+                            lambda p, now: got.append((p.seq, now)))
+    assert got == [(12, 11.0)]
+    assert rejects.summary().level == "OK"

@@ -8,6 +8,7 @@ since the previous report, OK otherwise (the counting is :class:`limits.RejectCo
 
 from __future__ import annotations
 
+import time
 from typing import Callable
 
 import rospy
@@ -18,6 +19,7 @@ from bodyguards.graph.limits import DiagnosticSummary, RejectCounter, reason_of
 from bodyguards.ros import convert, shutdown
 
 TOPIC = "/diagnostics"
+CLOCK_WAIT_S = 2.0  # [s] wall: how long a packet that came before the node's clock waits for it
 _LEVELS = {"OK": DiagnosticStatus.OK, "WARN": DiagnosticStatus.WARN, "ERROR": DiagnosticStatus.ERROR}
 
 
@@ -55,9 +57,14 @@ def take_packet(msg, topic: str, limits, rejects: RejectCounter, deliver: Callab
     """Converts a delivered ``InfoPacket`` and hands it to ``deliver(packet, now)``.
 
     A malformed packet is counted in ``rejects`` by sender and reason, logged naming the topic
-    and the publishing node, and dropped; the caller keeps serving.
+    and the publishing node, and dropped; the caller keeps serving. A packet that comes before
+    the node's simulated clock has started (ROS time 0, no ``/clock`` heard yet) waits up to
+    ``CLOCK_WAIT_S`` for it: judged against 0, every stamp looks "from the future".
     """
-    now = rospy.get_time()
+    now, deadline = rospy.get_time(), time.monotonic() + CLOCK_WAIT_S
+    while now == 0.0 and time.monotonic() < deadline and not rospy.is_shutdown():
+        time.sleep(0.01)
+        now = rospy.get_time()
     rejects.receive()
     try:
         packet = convert.packet_of(msg, limits, now)
