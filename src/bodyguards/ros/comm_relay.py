@@ -42,7 +42,7 @@ from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, Re
 from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, LinkState
 from bodyguards.ros import convert, markers, params, shutdown
 from bodyguards.ros.convert import caller
-from bodyguards.ros.diagnostics import DiagnosticsReporter
+from bodyguards.ros.diagnostics import DiagnosticsReporter, started_time
 from bodyguards.ros.mending import mend_subscriptions
 
 
@@ -227,7 +227,7 @@ class CommRelay:
         try:
             if msg.sender != name:
                 raise PacketError(f"sender {msg.sender!r} on {name}'s outbox")
-            packet = convert.packet_of(msg, self.p.limits, rospy.get_time())
+            packet = convert.packet_of(msg, self.p.limits, started_time())  # not against a clock still at 0
         except PacketError as err:
             self._count(rospy.get_time(), malformed=1)
             reason = reason_of(err)

@@ -53,6 +53,16 @@ class DiagnosticsReporter:
         self.pub.publish(array_msg(self.counter.summary(), self.name, self.hardware_id, rospy.Time.now()))
 
 
+def started_time() -> float:
+    """``rospy.get_time()``, once the node's clock has started: before its first ``/clock``
+    message a simulated clock reads 0, which it waits up to ``CLOCK_WAIT_S`` [s, wall] to leave."""
+    now, deadline = rospy.get_time(), time.monotonic() + CLOCK_WAIT_S
+    while now == 0.0 and time.monotonic() < deadline and not rospy.is_shutdown():
+        time.sleep(0.01)
+        now = rospy.get_time()
+    return now
+
+
 def take_packet(msg, topic: str, limits, rejects: RejectCounter, deliver: Callable[[object, float], None]) -> None:
     """Converts a delivered ``InfoPacket`` and hands it to ``deliver(packet, now)``.
 
@@ -61,10 +71,7 @@ def take_packet(msg, topic: str, limits, rejects: RejectCounter, deliver: Callab
     the node's simulated clock has started (ROS time 0, no ``/clock`` heard yet) waits up to
     ``CLOCK_WAIT_S`` for it: judged against 0, every stamp looks "from the future".
     """
-    now, deadline = rospy.get_time(), time.monotonic() + CLOCK_WAIT_S
-    while now == 0.0 and time.monotonic() < deadline and not rospy.is_shutdown():
-        time.sleep(0.01)
-        now = rospy.get_time()
+    now = started_time()
     rejects.receive()
     try:
         packet = convert.packet_of(msg, limits, now)
