@@ -27,8 +27,8 @@ class LockstepConfig:
         lockstep_lead: [s] of mission time the clock may run ahead of an agent's last finished tick.
             Below the agents' tick (0.5 s) and the step, so the clock steps on from ``t`` only
             once every agent has finished its tick at ``t``: every decision is applied in the
-            step it was made for, as in the embedded simulator (at 1.0 s the agents could lag
-            two steps, which at ``rate:=10`` is all of ROS's latency; docs/ros.md: parity).
+            step it was made for, as in the embedded simulator (at 1.0 s they could act two
+            steps late, most of what ROS added to reach times at ``rate:=10``; docs/ros.md).
         lockstep_wait: [s] of wall time an agent may stay silent before the clock goes on without it.
         lockstep_start: [s] of wall time the mission's first step waits for every agent node to be
             up (connected on its tick topic). A node that starts a second late at ``rate:=10``
