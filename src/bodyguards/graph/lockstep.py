@@ -73,8 +73,10 @@ def wait_until_up(ticks: Dict[str, Any], config: LockstepConfig, clock: Callable
     Returns:
         the agents still not up when it stopped waiting (none without lockstep).
     """
+    if not config.lockstep:
+        return []
     deadline = clock() + config.lockstep_start
-    missing = [n for n, sub in ticks.items() if config.lockstep and sub.get_num_connections() == 0]
+    missing = [n for n, sub in ticks.items() if sub.get_num_connections() == 0]
     while missing and clock() < deadline:
         sleep(0.01)
         missing = [n for n in missing if ticks[n].get_num_connections() == 0]

@@ -223,20 +223,21 @@ class CommRelay:
     def on_packet(self, msg: InfoPacket, args) -> None:
         """A packet an agent sent: delivered to each receiver in contact, dropped for the others."""
         name, topic = args
+        now = started_time()  # a stamp is not judged against a clock still at 0
         self.rejects.receive()
         try:
             if msg.sender != name:
                 raise PacketError(f"sender {msg.sender!r} on {name}'s outbox")
-            packet = convert.packet_of(msg, self.p.limits, started_time())  # not against a clock still at 0
+            packet = convert.packet_of(msg, self.p.limits, now)
         except PacketError as err:
-            self._count(rospy.get_time(), malformed=1)
+            self._count(now, malformed=1)
             reason = reason_of(err)
             self.rejects.reject(msg.sender, reason, f"{topic} from {caller(msg)}: {reason}: {err}")
             rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, caller(msg),
                           msg.sender, msg.seq, reason, err)
             return
         try:
-            self._route(packet, rospy.get_time())
+            self._route(packet, now)
         except Exception:  # one bad delivery must not stop the relay
             rospy.logerr("comm_relay: error routing %s's packet %d:\n%s", name, packet.seq, traceback.format_exc())
 

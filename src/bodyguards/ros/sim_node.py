@@ -319,8 +319,8 @@ class SimNode:
         status = self.world.start()
         if self.stage:
             return self._run_on_clock(status)
-        for name in [] if status else wait_until_up(self.tick_subs, self.p.lockstep):  # or they miss the first exchange
-            rospy.logwarn("sim_node: starting without %s: not up within ~lockstep_start", name)
+        if status is None and (late := wait_until_up(self.tick_subs, self.p.lockstep)):  # up late, they miss the start
+            rospy.logwarn("sim_node: starting without %s: not up within ~lockstep_start", ", ".join(late))
         next_wall = self.hosting.schedule_start() + self.world.sim.t / self.p.rate  # one schedule on the bed
         time.sleep(max(0.0, next_wall - time.monotonic()))
         period = self.p.dt / self.p.rate
