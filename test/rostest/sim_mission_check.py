@@ -7,6 +7,7 @@ maps, their move_base and each link of their tf chains).
 """
 
 import json
+import math
 import threading
 import unittest
 from pathlib import Path
@@ -16,6 +17,8 @@ import rospy
 import rostest
 from bodyguards.msg import CommEvent, RobotPlan
 from mission_end import MissionEnd
+from nav_msgs.msg import Odometry
+from nav_msgs.msg import Path as PathMsg
 from tf2_msgs.msg import TFMessage
 
 
@@ -42,12 +45,26 @@ class SimMissionTest(unittest.TestCase):
                 for t in msg.transforms:
                     seen["tf"].setdefault((t.header.frame_id, t.child_frame_id), set()).add(who)
 
+        def odom(msg, robot):
+            p = msg.pose.pose.position
+            with lock:
+                seen["odom"][(robot, msg.header.stamp.to_nsec())] = (p.x, p.y)
+
+        def planned_from(msg, robot):
+            if msg.poses:
+                p = msg.poses[0].pose.position
+                with lock:
+                    seen["planned_from"].append((robot, msg.header.stamp.to_nsec(), (p.x, p.y)))
+
+        seen.update(odom={}, planned_from=[])
         end = MissionEnd()
         rospy.Subscriber("/comm/events", CommEvent, event)
         rospy.Subscriber("/tf", TFMessage, tf)
         rospy.Subscriber("/tf_static", TFMessage, tf)
         for robot in robots:
             rospy.Subscriber(f"/{robot}/plan", RobotPlan, plan)
+            rospy.Subscriber(f"/{robot}/odom", Odometry, odom, callback_args=robot)
+            rospy.Subscriber(f"/{robot}/plan_path", PathMsg, planned_from, callback_args=robot)
         self.assertTrue(end.wait(rospy.get_param("~timeout", 55.0)),
                         f"the mission did not end in time (status {end.status})")
         self.assertEqual(end.status, "reached")
@@ -75,6 +92,19 @@ class SimMissionTest(unittest.TestCase):
         state = rosgraph.Master(rospy.get_name()).getSystemState()[0]  # the graph is still up (exit:=false)
         publishers = {topic: set(nodes) for topic, nodes in state}
         self.check_owners(platform, robots, publishers, links)
+        if platform == "kinematic":
+            with lock:
+                self.check_ticks_plan_from_their_own_time(seen["odom"], seen["planned_from"])
+
+    def check_ticks_plan_from_their_own_time(self, odom, planned_from):
+        """A robot's tick at t plans from its pose at t: sim_node publishes a step's state before
+        its clock (with the clock first, 85 % of a cave launch's ticks used the pose of the step
+        before, 0.5 s old). ``plan_path`` starts at the pose the tick planned from."""
+        judged = [(math.dist(at, odom[(robot, stamp)]) < 1e-6) for robot, stamp, at in planned_from
+                  if (robot, stamp) in odom]
+        self.assertGreater(len(judged), 20, "too few robot ticks with the odometry of their time")
+        share = sum(judged) / len(judged)
+        self.assertGreater(share, 0.8, f"only {share:.0%} of {len(judged)} robot ticks planned from their pose")
 
     def check_owners(self, platform, robots, publishers, links):
         """One clock, one map and one move_base per robot, each tf link from exactly one node."""

@@ -9,9 +9,9 @@ follows the robots' true poses and maps instead, stepping on stage_sim's clock
 (:mod:`bodyguards.ros.sim_stage`). On both it publishes the adversaries each robot's detector
 has found and the operator's pose, and walks the simulated operator along the operator node's
 safe path. Ground truth (the map, the adversaries) stays inside this node and the comm relay.
-When the operator reaches the goal (or time runs out) it writes ``summary.json`` (the fields
-of ``bodyguards run``) to ``~out`` and publishes ``/mission/done``. With ``~agents`` it is the
-platform of those agents only (the field test bed: :mod:`bodyguards.ros.sim_hosting`).
+At the mission's end it writes ``summary.json`` (``bodyguards run``'s fields) to ``~out`` and
+publishes ``/mission/done``. With ``~agents`` it is the platform of those agents only (the
+field test bed: :mod:`bodyguards.ros.sim_hosting`). Each step publishes its state, then the clock.
 
 It is also the fault injector of the simulated world (the mission's ``faults:``, or ``~fail``,
 ``~pose_noise`` and ``~range_noise`` in their place; the comm relay applies ``packet_loss``):
@@ -226,7 +226,7 @@ class SimNode:
 
     # ---- the loop -----------------------------------------------------------------------
     def step(self, dt: Optional[float] = None) -> None:
-        """One simulation step (``dt`` [s], default ``~dt``) and everything it publishes."""
+        """One step (``dt`` [s], default ``~dt``); state before clock, so a tick at t plans from the pose at t."""
         with self.lock:
             finished = self.move_base.apply_requests(self.world) if self.move_base else []
             report = self.world.sim.safety.report
@@ -248,8 +248,8 @@ class SimNode:
             for name in sorted(failed.keys() - failed_before.keys()):
                 rospy.logwarn("sim_node: %s has failed at %.1f s: it stops and falls silent", name, failed[name])
             self._publish_failed(failed)
-        self._publish_clock()
         self._publish_state()
+        self._publish_clock()
         self.hosting.report(self.world.sim.t, {a.view.name: a.view.position for a in self.world.agents()})
 
     def _publish_failed(self, failed: Dict[str, float]) -> None:
@@ -376,8 +376,8 @@ class SimNode:
         while not rospy.is_shutdown():
             with self.lock:
                 self.world.sim.pass_time(self.world.sim.t + self.p.dt)
-            self._publish_clock()
             self._publish_state()
+            self._publish_clock()
             time.sleep(period)
 
 

@@ -243,7 +243,7 @@ class StagePlatform:
             rospy.logwarn("stage_sim: %s has failed: it stops and its laser falls silent", name)
 
     def step(self) -> None:
-        """Advances every robot by one interval and publishes the clock, tf, odometry and scans."""
+        """Advances every robot by one interval and publishes tf, odometry and scans, then the clock."""
         dt = self.setup.interval
         with self.lock:
             self.t += dt
@@ -257,7 +257,6 @@ class StagePlatform:
                     robot.stalls += 1
                     rospy.logwarn_throttle(5.0, "%s: stalled against an obstacle at (%.2f, %.2f)", robot.name,
                                            state.x, state.y)
-        self._publish_clock()
         stamp = self.stamp()
         transforms = []
         for robot in self.robots:
@@ -270,6 +269,7 @@ class StagePlatform:
         for robot in self.robots:
             if robot.name not in self.failed:
                 robot.pub_scan.publish(self._scan(robot, stamp))
+        self._publish_clock()  # last: a node that ticks at the new time finds that time's poses and scans
 
     def _scan(self, robot: _Robot, stamp: rospy.Time) -> LaserScan:
         cfg = robot.laser.config
