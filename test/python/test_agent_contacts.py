@@ -2,7 +2,7 @@
 
 import pytest
 
-from bodyguards.agent.contacts import MEETING, RETURN, ContactClock, event_kind
+from bodyguards.agent.contacts import CONTACT, MEETING, RETURN, ContactClock, event_kind, return_rule
 
 
 def test_a_contact_is_new_only_after_the_gap():
@@ -23,3 +23,11 @@ def test_the_kind_says_whether_the_operator_is_in_it():
 def test_a_negative_gap_is_refused():
     with pytest.raises(ValueError, match="event_gap"):
         ContactClock(gap=-1.0)
+
+
+def test_a_return_events_rule_is_the_strategys_only_while_the_robot_comes_back():
+    memory = {"return_rule": "optimisation"}
+    assert return_rule("return", memory) == "optimisation"
+    assert return_rule("wait", memory) == "optimisation"  # waiting at the meeting point for the operator
+    assert return_rule("explore", memory) == CONTACT  # it came by while exploring
+    assert return_rule("return", {}) == CONTACT

@@ -118,3 +118,11 @@ def test_a_packet_that_comes_before_the_nodes_clock_waits_for_it(monkeypatch):
                             lambda p, now: got.append((p.seq, now)))
     assert got == [(12, 11.0)]
     assert rejects.summary().level == "OK"
+
+
+def test_a_robot_plan_carries_its_path_target_and_why_it_comes_back():
+    plan = Plan(((1.0, 2.0), (3.0, 2.0)), "return", (3.0, 2.0))
+    msg = wire(convert.robot_plan_msg("robot_1", plan, (0.5, 2.0), "robot_1/map", 12.5, "optimisation"))
+    assert (msg.robot, msg.mode, msg.rule, msg.header.frame_id) == ("robot_1", "return", "optimisation", "robot_1/map")
+    assert convert.plan_of(msg) == ((0.5, 2.0), plan)
+    assert wire(convert.robot_plan_msg("robot_1", plan, (0.5, 2.0), "robot_1/map", 12.5)).rule == ""

@@ -77,6 +77,10 @@ class SimMissionTest(unittest.TestCase):
         self.assertGreater(summary["operator_received_area_m2"], 0.0)
         self.assertGreater(summary["explored_area_m2"], 0.0)
         self.assertGreaterEqual(summary["return_events"], 1)
+        # Why each robot came, from its plan's rule, as the embedded summary counts them.
+        by_rule = summary["return_events_by_rule"]
+        self.assertEqual(sum(by_rule.values()), summary["return_events"])
+        self.assertNotIn("", by_rule)
         # The agent nodes report their planner calls: the summary has them as the embedded one does.
         self.assertGreater(summary["planning_ms"]["robot_cycle"]["calls"], 0)
         self.assertGreater(summary["planning_ms"]["operator"]["calls"], 0)

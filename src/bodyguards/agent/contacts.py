@@ -15,12 +15,20 @@ from bodyguards.agent.schedule import EVENT_GAP_S
 
 MEETING = "meeting"  # two robots
 RETURN = "return"  # a robot and the operator
+CONTACT = "contact"  # the rule of a return event whose robot was not on its way back
 EVENT_KINDS = (MEETING, RETURN)
 
 
 def event_kind(agents: Sequence[str]) -> str:
     """``"return"`` when the operator is one of ``agents``, else ``"meeting"``."""
     return RETURN if OPERATOR in agents else MEETING
+
+
+def return_rule(mode: str, memory: Dict) -> str:
+    """Why a robot in plan ``mode`` that meets the operator came (``return_events_by_rule``):
+    its strategy's ``memory["return_rule"]`` while returning or waiting for it, else
+    ``"contact"`` (it came by while exploring, or at the start)."""
+    return memory.get("return_rule", CONTACT) if mode in ("return", "wait") else CONTACT
 
 
 class ContactClock:

@@ -227,9 +227,9 @@ class SimWorld:
         robot.view.position = (float(position[0]), float(position[1]))
         self.sim.pass_time(t)
 
-    def add_event(self, time: float, kind: str, agents: Tuple[str, str], position: core.Point) -> None:
-        """A communication event the relay reported."""
-        self.sim.events.append(Event(time, kind, agents, position))
+    def add_event(self, time: float, kind: str, agents: Tuple[str, str], position: core.Point, rule: str = "") -> None:
+        """A communication event the relay reported (``rule``: why a return event's robot came)."""
+        self.sim.events.append(Event(time, kind, agents, position, rule))
 
     def set_robot_pose(self, index: int, pose: Pose2D) -> None:
         """A tracked robot's true pose [m, rad, world]; the way there counts as driven."""

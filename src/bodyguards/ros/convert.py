@@ -159,9 +159,10 @@ def adversary_array(adversaries: Dict[str, core.Adversary], frame: str, t: float
 
 
 # ---- plans ---------------------------------------------------------------------------------
-def robot_plan_msg(name: str, plan: Plan, position: core.Point, frame: str, t: float) -> RobotPlan:
-    """A ``RobotPlan`` (``robot`` empty for the operator); its path starts at ``position``."""
-    msg = RobotPlan(robot="" if name == "operator" else name, mode=plan.mode)
+def robot_plan_msg(name: str, plan: Plan, position: core.Point, frame: str, t: float, rule: str = "") -> RobotPlan:
+    """A ``RobotPlan`` (``robot`` empty for the operator); its path starts at ``position``;
+    ``rule``: why a robot comes back (:func:`bodyguards.agent.contacts.return_rule`)."""
+    msg = RobotPlan(robot="" if name == "operator" else name, mode=plan.mode, rule=rule)
     msg.header.frame_id = frame
     msg.header.stamp = stamp_of(t)
     msg.has_target = plan.target is not None

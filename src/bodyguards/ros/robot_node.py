@@ -25,6 +25,7 @@ from std_msgs.msg import String, Time
 from visualization_msgs.msg import MarkerArray
 
 from bodyguards import core
+from bodyguards.agent.contacts import return_rule
 from bodyguards.agent.following import next_goal
 from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.runtime import AgentRuntime, RuntimeConfig
@@ -249,7 +250,8 @@ class RobotNode:
             return
         frame = self.p.map_frame
         plan = view.plan
-        self.pub_plan.publish(convert.robot_plan_msg(self.p.name, plan, position, frame, t))
+        rule = return_rule(plan.mode, view.memory)
+        self.pub_plan.publish(convert.robot_plan_msg(self.p.name, plan, position, frame, t, rule))
         self.pub_mode.publish(String(plan.mode))
         self.pub_path.publish(convert.path_msg([position, *plan.waypoints], frame, t))
         knowledge = view.knowledge

@@ -44,17 +44,16 @@ from bodyguards.agent.frames import Pose2D
 from bodyguards.agent.names import OPERATOR, robot_index
 from bodyguards.graph import briefing
 from bodyguards.graph.lockstep import AgentTicks, wait_until_up
-from bodyguards.graph.planning_times import add_report, check_report
 from bodyguards.graph.sim_world import PlannedElsewhere, SimWorld
-from bodyguards.msg import AdversaryArray, CommEvent, FailedRobots, LinkCounts, PlanningTimes
+from bodyguards.msg import AdversaryArray, FailedRobots
 from bodyguards.record.stamps import TIME_OFFSET_S
 from bodyguards.ros import convert, params
 from bodyguards.ros.convert import caller
 from bodyguards.ros.mending import mend_subscriptions
-from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 from bodyguards.ros.sim_hosting import hosting_of
 from bodyguards.ros.sim_move_base import MoveBaseServers
 from bodyguards.ros.sim_node_params import SimNodeParams, read_params
+from bodyguards.ros.sim_reports import SummaryInputs
 from bodyguards.ros.sim_stage import StageRobots, robot_frames, warn_stage_faults
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.metrics import format_summary, summary
@@ -122,9 +121,7 @@ class SimNode:
             self.move_base = MoveBaseServers(self.names, self.to_world, hosted)
         rospy.Subscriber("/operator/safe_path", PathMsg, self.on_operator_path, queue_size=2)
         rospy.Subscriber("/operator/map", OccupancyGrid, self.on_operator_map, queue_size=1)
-        rospy.Subscriber("/comm/events", CommEvent, self.on_event, queue_size=16)
-        rospy.Subscriber("/comm/counts", LinkCounts, self.on_counts, queue_size=4)
-        rospy.Subscriber(PLANNING_TIMES_TOPIC, PlanningTimes, self.on_planning_times, queue_size=32)
+        self.reports = SummaryInputs(self.world, self.lock, lambda stamp: stamp - self.clock_offset, self.names)
         self.ticks = AgentTicks(p.lockstep)
         if self.stage:
             self.clock_offset = rospy.get_time()  # the robots are at their starts: the mission starts now
@@ -193,27 +190,6 @@ class SimNode:
             return
         with self.lock:
             self.world.set_operator_map(grid, pose)
-
-    def on_event(self, msg: CommEvent) -> None:
-        """A communication event the relay saw (for the summary's counts)."""
-        with self.lock:
-            t, agents = msg.header.stamp.to_sec() - self.clock_offset, (*msg.agents, "", "")[:2]
-            self.world.add_event(t, msg.kind, agents, convert.xy(msg.position))
-
-    def on_counts(self, msg: LinkCounts) -> None:
-        """The relay's running totals: its lost delivery attempts are the lost exchanges."""
-        with self.lock:
-            self.world.sim.faults.count_lost(msg.lost)
-
-    def on_planning_times(self, msg: PlanningTimes) -> None:
-        """An agent node's planner call durations: the summary's ``planning_ms``."""
-        why = check_report(msg.agent, msg.kinds, msg.ms)
-        if why:
-            rospy.logwarn_throttle(10.0, "%s: malformed report from %s: %s; ignored", PLANNING_TIMES_TOPIC,
-                                   caller(msg), why)
-            return
-        with self.lock:
-            add_report(self.world.sim.timings, msg.kinds, msg.ms)
 
     def on_tick(self, msg: Time, name: str) -> None:
         """An agent node finished its tick at ``msg.data`` (sim_node's lockstep)."""

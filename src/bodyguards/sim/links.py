@@ -23,7 +23,7 @@ from typing import Dict, List, Protocol, Tuple, Union
 
 from bodyguards import core
 from bodyguards.agent import comm
-from bodyguards.agent.contacts import ContactClock, event_kind
+from bodyguards.agent.contacts import ContactClock, event_kind, return_rule
 from bodyguards.agent.packets import Packet
 from bodyguards.agent.strategy_api import MissionParams, OperatorNews, PeerNews
 from bodyguards.sim.config import Agent, Event, SimConfig
@@ -45,10 +45,7 @@ class Simulation(Protocol):
 def _record_event(sim: Simulation, a: Agent, b: Agent) -> None:
     """A new contact of robot ``a`` with ``b`` (a robot, or the operator: a return event)."""
     key = (a.view.name, b.view.name)
-    rule = ""
-    if b is sim.operator:
-        returning = a.view.plan.mode in ("return", "wait")
-        rule = a.view.memory.get("return_rule", "contact") if returning else "contact"
+    rule = return_rule(a.view.plan.mode, a.view.memory) if b is sim.operator else ""
     sim.events.append(Event(sim.t, event_kind(key), key, a.view.position, rule))
 
 
