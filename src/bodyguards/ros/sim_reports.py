@@ -23,6 +23,8 @@ from bodyguards.ros import convert
 from bodyguards.ros.convert import caller
 from bodyguards.ros.params import PLANNING_TIMES_TOPIC
 
+MAX_RULE_CHARS = 32  # a return rule is a word ("optimisation", "news", ...), not a text
+
 
 class SummaryInputs:
     """Subscribes to the summary's inputs and hands them to ``world`` under ``lock``.
@@ -45,9 +47,15 @@ class SummaryInputs:
             rospy.Subscriber(f"/{name}/plan", RobotPlan, self.on_plan, callback_args=name, queue_size=4)
 
     def on_plan(self, msg: RobotPlan, name: str) -> None:
-        """A robot's plan: why it would come, were it to meet the operator now."""
+        """A robot's plan: why it would come, were it to meet the operator now. A rule that is not
+        a short word (the strategies' rules are) is logged and ignored."""
+        rule = msg.rule or CONTACT
+        if len(rule) > MAX_RULE_CHARS or not rule.replace("_", "").isalnum():
+            rospy.logwarn_throttle(10.0, "/%s/plan: malformed rule %r from %s; ignored", name,
+                                   rule[:MAX_RULE_CHARS], caller(msg))
+            return
         with self.lock:
-            self.rules[name] = msg.rule or CONTACT
+            self.rules[name] = rule
 
     def on_event(self, msg: CommEvent) -> None:
         """A communication event the relay saw; a return event takes its robot's rule."""
