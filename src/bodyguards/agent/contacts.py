@@ -12,6 +12,7 @@ from typing import Dict, Sequence, Tuple
 
 from bodyguards.agent.names import OPERATOR
 from bodyguards.agent.schedule import EVENT_GAP_S
+from bodyguards.agent.strategy_api import COMING_BACK_MODES
 
 MEETING = "meeting"  # two robots
 RETURN = "return"  # a robot and the operator
@@ -28,7 +29,7 @@ def return_rule(mode: str, memory: Dict) -> str:
     """Why a robot in plan ``mode`` that meets the operator came (``return_events_by_rule``):
     its strategy's ``memory["return_rule"]`` while returning or waiting for it, else
     ``"contact"`` (it came by while exploring, or at the start)."""
-    return memory.get("return_rule", CONTACT) if mode in ("return", "wait") else CONTACT
+    return memory.get("return_rule", CONTACT) if mode in COMING_BACK_MODES else CONTACT
 
 
 class ContactClock:

@@ -39,6 +39,8 @@ class Plan:
 
 # What a plan can say an agent is doing (Plan.mode).
 PLAN_MODES = ("explore", "return", "ring", "wait", "idle", "failed", "move")
+# The modes of a robot on its way back to the operator, or waiting for it at the meeting point.
+COMING_BACK_MODES = ("return", "wait")
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Optional
 
 from bodyguards.agent.names import robot_index
-from bodyguards.agent.strategy_api import AgentView
+from bodyguards.agent.strategy_api import COMING_BACK_MODES, AgentView
 from bodyguards.strategy.robot_params import RobotParams
 
 
@@ -28,7 +28,7 @@ def courier(t: float, robot: AgentView, params: RobotParams) -> Optional[str]:
     if not params.one_courier:
         return None
     for name, (heard, plan) in robot.peer_plans.items():
-        if (name in robot.contacts and robot_index(name) < robot.index and plan.mode in ("return", "wait")
+        if (name in robot.contacts and robot_index(name) < robot.index and plan.mode in COMING_BACK_MODES
                 and t - heard <= params.courier_heard):
             return name
     return None

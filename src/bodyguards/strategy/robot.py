@@ -16,7 +16,7 @@ import numpy as np
 
 from bodyguards import core
 from bodyguards.agent.names import robot_index
-from bodyguards.agent.strategy_api import AgentView, Plan
+from bodyguards.agent.strategy_api import COMING_BACK_MODES, AgentView, Plan
 from bodyguards.strategy.courier import courier
 from bodyguards.strategy.drive_path import drive_path
 from bodyguards.strategy.frontier_cost import FrontierCost, next_frontier_costs
@@ -113,7 +113,7 @@ class BodyGuardsRobot:
         mem.setdefault("start", robot.position)
         plan = robot.plan
         news = robot.operator_news
-        if plan.mode in ("return", "wait") and not contacted and plan.target not in _appointment_points(robot):
+        if plan.mode in COMING_BACK_MODES and not contacted and plan.target not in _appointment_points(robot):
             if plan.mode == "return" and courier(t, robot, self.params) is not None:
                 # A peer beside it carries the same news to the operator: explore on instead.
                 mem["next_return_check"] = t + self.params.return_period
