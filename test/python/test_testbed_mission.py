@@ -2,8 +2,11 @@
 agent on its own ROS master in its own network namespace, packets only over the field links,
 with 20 % of packets lost on every link that holds, 50 ms delay each way, each host's sending
 capped at 1 Mbit/s (the air: ``field/air.py``);
-at 30 s every process on robot_1's host is killed (SIGKILL: master, platform, nodes, link) and
-5 s later its launch starts again, its platform where the base had stopped.
+at 8 s every process on robot_1's host is killed (SIGKILL: master, platform, nodes, link) and
+5 s later its launch starts again, its platform where the base had stopped. At 8 s the team is
+still within a few metres of the start, so the restarted robot is in radio range of a peer
+again; killed at 30 s, it now and then (1 run in 8) stayed out of range until the goal was
+reached and never had a map to receive, which tested nothing about the restart.
 
 The others go on and the operator reaches the goal with no violation; the restarted robot
 gets maps again (whole ones: its link is a new session to its peers); every host ran its own
@@ -46,7 +49,7 @@ def test_tiny_rooms_reaches_the_goal_with_every_agent_on_its_own_master_over_a_l
     if reason:
         pytest.skip(reason)
     cfg = BedConfig(mission="tiny_rooms", robots=2, seed=0, rate=1.0, loss=0.2, rate_kbit=1000.0, delay_ms=50.0,
-                    startup_s=15.0, out=str(tmp_path), restart="robot_1@30", down_s=5.0)
+                    startup_s=15.0, out=str(tmp_path), restart="robot_1@8", down_s=5.0)
     try:
         result = Referee(cfg).run()
     finally:
