@@ -37,12 +37,12 @@ from bodyguards.agent.names import OPERATOR, is_agent, robot_name
 from bodyguards.agent.packets import Packet, PacketError, transform_packet
 from bodyguards.agent.schedule import EVENT_GAP_S
 from bodyguards.graph.briefing import resolve_mission
-from bodyguards.graph.limits import PacketLimits, RejectCounter, reason_of
+from bodyguards.graph.limits import PacketLimits, RejectCounter
 from bodyguards.graph.links import LOST, ContactTracker, Link, MeasuredLinks, RelayFaults, SimulatedLinks
 from bodyguards.msg import CommEvent, FailedRobots, InfoPacket, LinkCounts, LinkState
 from bodyguards.ros import convert, markers, params, shutdown
 from bodyguards.ros.convert import caller
-from bodyguards.ros.diagnostics import DiagnosticsReporter, started_time
+from bodyguards.ros.diagnostics import DiagnosticsReporter, reject_packet, started_time
 from bodyguards.ros.mending import mend_subscriptions
 
 
@@ -231,10 +231,7 @@ class CommRelay:
             packet = convert.packet_of(msg, self.p.limits, now)
         except PacketError as err:
             self._count(now, malformed=1)
-            reason = reason_of(err)
-            self.rejects.reject(msg.sender, reason, f"{topic} from {caller(msg)}: {reason}: {err}")
-            rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, caller(msg),
-                          msg.sender, msg.seq, reason, err)
+            reject_packet(msg, topic, err, self.rejects)
             return
         try:
             self._route(packet, now)

@@ -77,8 +77,14 @@ def take_packet(msg, topic: str, limits, rejects: RejectCounter, deliver: Callab
         packet = convert.packet_of(msg, limits, now)
         deliver(packet, now)
     except (PacketError, ValueError) as err:
-        reason = reason_of(err)
-        who = convert.caller(msg)
-        rejects.reject(msg.sender, reason, f"{topic} from {who}: {reason}: {err}")
-        rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, who,
-                      msg.sender, msg.seq, reason, err)
+        reject_packet(msg, topic, err, rejects)
+
+
+def reject_packet(msg, topic: str, err: Exception, rejects: RejectCounter) -> None:
+    """Counts a malformed ``InfoPacket`` in ``rejects`` by sender and reason and logs it,
+    naming the topic and the publishing node; the packet is dropped."""
+    reason = reason_of(err)
+    who = convert.caller(msg)
+    rejects.reject(msg.sender, reason, f"{topic} from {who}: {reason}: {err}")
+    rospy.logwarn("%s: malformed packet from %s (sender %r, seq %d, %s): %s; dropped", topic, who,
+                  msg.sender, msg.seq, reason, err)
