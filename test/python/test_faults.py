@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -273,7 +274,10 @@ def test_ring_neighbours_give_up_on_a_failed_robot_and_the_ring_carries_on():
     from bodyguards.strategy.robot import RobotParams
 
     timeout = RobotParams().meeting_timeout
-    sim = build_simulation(long_tiny_rooms(), METHODS["bodyguards-ring"](), seed=0, robots=3,
+    # An operator slower still: the meetings planned with robot_1 before it fails lie a
+    # ring_horizon (120 s) ahead, and the ring must give up on it before the goal is reached.
+    mission = dataclasses.replace(long_tiny_rooms(), operator_speed=0.05)
+    sim = build_simulation(mission, METHODS["bodyguards-ring"](), seed=0, robots=3,
                            faults=FaultSpec((RobotFailure(1, 40.0),), packet_loss=0.2))
     held = {}  # survivor -> [(t, appointment time with robot_1 or None)]
     others = []  # (t, robot_0 has an appointment with robot_2)

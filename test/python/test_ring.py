@@ -249,10 +249,11 @@ def test_a_four_robot_ring_closes_around_a_robot_that_fails():
     from bodyguards.world.faults import FaultSpec, RobotFailure
 
     # The office, not tiny_rooms: four robots explore tiny_rooms before the gap is found, and
-    # with nothing left to explore there is no next meeting to plan.
+    # with nothing left to explore there is no next meeting to plan. 300 s: the meetings
+    # planned with robot_1 before it fails lie a ring_horizon (120 s) ahead.
     failure, timeout = 20.0, RobotParams().meeting_timeout
     sim = build_simulation(load_mission(WORLDS / "office.yaml"), METHODS["bodyguards-ring"](), seed=0, robots=4,
-                           config=SimConfig(time_limit=150.0), faults=FaultSpec(failures=(RobotFailure(1, failure),)))
+                           config=SimConfig(time_limit=300.0), faults=FaultSpec(failures=(RobotFailure(1, failure),)))
     gone_at = {}    # survivor -> when it first marked robot_1 gone
     closed_at = {}  # survivor -> when it first held an appointment with the other side of the gap
 
@@ -333,3 +334,36 @@ def test_an_appointment_past_its_timeout_is_dropped_while_the_robot_serves_a_wai
     assert "robot_1" in robot.appointments  # within the peer's patience: it still holds
     planner.plan(10.0 + params.meeting_timeout + 1.0, robot)
     assert robot.appointments == {} and ring_gone(robot) == {1}
+
+
+def test_a_contact_within_the_slack_of_the_appointment_holds_the_meeting():
+    from bodyguards.strategy.ring_robot import ring_meeting
+
+    # E16: two ring neighbours in contact before their meeting have just exchanged: within
+    # contact_slack of the appointment that contact is the meeting, and the next is planned.
+    meeting = ((10.5, 1.5), 100.0)
+    left = _view((8.5, 1.5), {"robot_1": meeting}, index=0, robots=2)
+    right = _view((12.5, 1.5), {"robot_0": meeting}, index=1, robots=2)
+
+    def in_contact(t):
+        for robot, other in ((left, right), (right, left)):
+            robot.contacts = {other.name}
+            robot.peers[other.name] = _peer_news(t, other.appointments, other.position)
+
+    in_contact(10.0)
+    assert ring_meeting(10.0, left, 2, _choose, horizon=120.0, contact_slack=80.0) is None  # 90 s early: not due
+    assert left.appointments == {"robot_1": meeting}
+    in_contact(25.0)
+    plans = [ring_meeting(25.0, robot, 2, _choose, horizon=120.0, contact_slack=80.0) for robot in (left, right)]
+    assert all(plan is not None and plan.mode == "ring" for plan in plans)
+    assert left.appointments["robot_1"] == right.appointments["robot_0"]
+    assert left.appointments["robot_1"][1] == 145.0  # a horizon after the contact, not after the old meeting
+
+
+def test_the_contact_slack_must_stay_below_the_horizon():
+    from bodyguards.strategy.robot_params import RobotParams
+
+    assert RobotParams().ring_contact_slack < RobotParams().ring_horizon
+    for slack in (120.0, -1.0):
+        with pytest.raises(ValueError, match="ring_contact_slack"):
+            RobotParams(ring_horizon=120.0, ring_contact_slack=slack)

@@ -1,7 +1,8 @@
 """A robot's side of the ring protocol: planned meetings with its two ring neighbours.
 
-When a robot is in contact with a ring neighbour whose appointment is due (or who has none
-with it yet), both plan the same next meeting from the same merged knowledge: one frontier
+When a robot is in contact with a ring neighbour whose appointment is due, that is within
+``contact_slack`` of its time (E16: the contact is the meeting), or who has none with it yet,
+both plan the same next meeting from the same merged knowledge: one frontier
 each by ``eq:next-frontier`` (robot ``i`` first, from the place of its other appointment,
 then ``j`` avoiding ``i``'s), and the meeting point of ``eq:meeting-point`` on the path
 between them; each then follows its tailing plan (``eq:tailing-plan``). A robot waits at a
@@ -27,7 +28,6 @@ from bodyguards.strategy.ring import is_predecessor, plan_ring_meeting, ring_nei
 Chooser = Callable[[AgentView, core.Point, List[core.Point]], Optional[core.Point]]
 Appointment = Tuple[core.Point, float]
 
-DUE_SLACK = 20.0  # [s] an appointment this close counts as the meeting when both are in contact
 RECENT = 2.5  # [s] news this fresh means the two are meeting now
 SPARE = 10.0  # [s] a robot this far ahead of its appointment explores meanwhile
 GONE = "ring_gone"  # memory key: peer name -> time it was given up on [s]
@@ -61,7 +61,8 @@ def _start_of(appointments: dict, exclude: str, position: core.Point, t: float) 
     return point, when
 
 
-def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser, horizon: float = 0.0) -> Optional[Plan]:
+def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser, horizon: float = 0.0,
+                 contact_slack: float = 0.0) -> Optional[Plan]:
     """A new tailing plan if a planned meeting with a ring neighbour takes place now.
 
     Args:
@@ -74,6 +75,9 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser, horiz
             tailing plan is spare: the robots explore meanwhile (``eq:update_frontier``), and
             two robots whose frontiers lie close together do not meet again every few
             seconds.
+        contact_slack: a neighbour in contact at most this long before the appointment with
+            it [s] holds the meeting now (E16); < ``horizon``, or two robots in contact would
+            plan again at every call.
     """
     me = robot.index
     gone = ring_gone(robot)
@@ -83,7 +87,7 @@ def ring_meeting(t: float, robot: AgentView, robots: int, choose: Chooser, horiz
         if name not in robot.contacts or peer is None or t - peer.time > RECENT:
             continue
         appointment = robot.appointments.get(name)
-        if appointment is not None and appointment[1] > t + DUE_SLACK:
+        if appointment is not None and appointment[1] > t + contact_slack:
             continue  # already planned at this contact, or not yet due
         first, second = (robot, peer) if is_predecessor(me, j, robots, gone) else (peer, robot)
         first_name = robot.name if first is robot else name

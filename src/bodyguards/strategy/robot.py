@@ -143,7 +143,7 @@ class BodyGuardsRobot:
         adopt_offered(t, robot)
         adopt_postponed(t, robot, n)
         t0 = time.perf_counter()
-        tail = ring_meeting(t, robot, n, self._choose, self.params.ring_horizon)
+        tail = ring_meeting(t, robot, n, self._choose, self.params.ring_horizon, self.params.ring_contact_slack)
         if tail is not None:
             self._timing(robot, "meeting", t0)
             peer = mem["ring_peer"]

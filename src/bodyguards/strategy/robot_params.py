@@ -27,6 +27,11 @@ class RobotParams:
             default for now: as tuned, waiting for appointments slows missions down.
         ring_horizon: a ring meeting is planned at least this far ahead [s]; the time the
             tailing plan leaves is explored (``eq:update_frontier``).
+        ring_contact_slack: two ring neighbours in contact this long or less before their
+            appointment [s] hold the meeting there and then: they have just exchanged, so
+            they plan the next one instead of still driving to the point (E16). Below
+            ``ring_horizon``, so that two robots that stay in contact plan again only every
+            ``ring_horizon - ring_contact_slack`` seconds.
         ring_update_frontier: ``eq:update_frontier`` also while a tailing plan still heads for its
             frontier: the best frontier now (``eq:next-frontier``), when farther than
             ``switch_margin`` [m] from the planned one, replaces it if going there still makes the
@@ -59,7 +64,8 @@ class RobotParams:
     return_period: float = 8.0
     peer_plan_timeout: float = 60.0
     ring: bool = False
-    ring_horizon: float = 60.0
+    ring_horizon: float = 120.0
+    ring_contact_slack: float = 100.0
     ring_update_frontier: bool = True
     ring_operator_first: bool = True
     late_allowance: float = 15.0
@@ -70,5 +76,8 @@ class RobotParams:
     courier_heard: float = 3.0
 
     def __post_init__(self) -> None:
+        if not 0 <= self.ring_contact_slack < self.ring_horizon:
+            raise ValueError(f"ring_contact_slack: must be >= 0 and below ring_horizon ({self.ring_horizon!r} s), "
+                             f"got {self.ring_contact_slack!r}")
         if not self.stale_timeout > 0:
             raise ValueError(f"stale_timeout: must be > 0 [s] (inf: never), got {self.stale_timeout!r}")
