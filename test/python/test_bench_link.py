@@ -50,3 +50,17 @@ def test_table1_refuses_a_latency_without_packets(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--latency" in err[0] and "--link packets" in err[0]
     assert not (tmp_path / "runs.csv").exists()
+
+
+def test_a_table1_sweep_on_the_packets_link_runs_and_names_its_link(tmp_path):
+    from bodyguards.bench.sweep import RunSpec
+
+    # Its progress label once formatted every override as a number, and a sweep on the
+    # packets link stopped at its first finished run.
+    assert RunSpec.make("tiny_rooms", "reference", 1, 0, {"link": "packets", "latency": 0.5}).label() \
+        .endswith("latency=0.5 link=packets")
+    code = cli.main(["bench", "table1", "--worlds", "tiny_rooms", "--methods", "reference", "--robots", "1",
+                     "--seeds", "2", "--link", "packets", "--workers", "1", "--out", str(tmp_path)])
+    assert code == 0
+    rows = (tmp_path / "runs.csv").read_text().splitlines()
+    assert len(rows) == 3 and all('""link"": ""packets""' in row for row in rows[1:])

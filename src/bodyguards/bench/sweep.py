@@ -58,7 +58,7 @@ class RunSpec:
 
     def label(self) -> str:
         """Short human-readable name."""
-        extra = "".join(f" {k}={v:g}" for k, v in self.overrides)
+        extra = "".join(f" {k}={v:g}" if isinstance(v, (int, float)) else f" {k}={v}" for k, v in self.overrides)
         return f"{self.key()[0]} {self.method} robots={self.robots} seed={self.seed}{extra}"
 
 
