@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
 """Launches the whole ROS graph (sim.launch) once per seed and counts the missions that reach the goal.
 
-    tools/graph_launches.py --mission cave --robots 3 --seeds 0-19 [--rate 10] [--platform kinematic]
-                            [--timeout 900] [--out /tmp/graph_launches] [--port P] [--bag]
+    tools/graph_launches.py --mission cave --robots 3 --seeds 0-19 [--method bodyguards] [--rate 10]
+                            [--platform kinematic] [--timeout 900] [--out /tmp/graph_launches] [--port P] [--bag]
 
 Each launch runs `roslaunch bodyguards sim.launch mission:=M robots:=N seed:=S rate:=R exit:=true
-out:=OUT/M_N_S` (with `--bag`, also `bag:=true`: OUT/M_N_S/mission.bag holds every agent's plans,
-modes and poses, to read a stalled launch back) and is judged by its summary.json (status, safety
-violations, reach time). One line per launch (status, reach time, violations, the operator's
-longest stand-still, wall time), then the mean reach time and longest stand-still over the
-launches that reached, and `reached K of N launches` (exit status 0 only when all reached safely).
+out:=OUT/M_N_S` (with `--method`, also `method:=...`; with `--bag`, also `bag:=true`:
+OUT/M_N_S/mission.bag holds every agent's plans, modes and poses, to read a stalled launch back)
+and is judged by its summary.json (status, safety violations, reach time). One line per launch
+(status, reach time, violations, the operator's longest stand-still, wall time), then the mean
+reach time and longest stand-still over the launches that reached, and `reached K of N
+launches` (exit status 0 only when all reached safely).
 Each launch starts its own ROS master on ``--port`` (default: a free port), so that two of these
 or another roslaunch on the same machine never share one. Needs the catkin setup sourced
 (`source build/devel/setup.bash`).
@@ -25,6 +26,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Optional
 
 
 def seed_range(text: str) -> list:
@@ -47,19 +49,19 @@ def free_port() -> int:
 
 
 def launch_command(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path,
-                   bag: bool = False) -> list:
-    """The roslaunch command line of one launch."""
+                   bag: bool = False, method: Optional[str] = None) -> list:
+    """The roslaunch command line of one launch (``method`` None: the launch file's default)."""
     command = ["roslaunch", "bodyguards", "sim.launch", f"mission:={mission}", f"robots:={robots}", f"seed:={seed}",
                f"rate:={rate:g}", f"platform:={platform}", "exit:=true", f"out:={out}"]
-    return command + (["bag:=true"] if bag else [])
+    return command + ([f"method:={method}"] if method else []) + (["bag:=true"] if bag else [])
 
 
 def launch(mission: str, robots: int, seed: int, rate: float, platform: str, out: Path, timeout: float,
-           port: int, bag: bool = False) -> dict:
+           port: int, bag: bool = False, method: Optional[str] = None) -> dict:
     """One launch; its summary.json, or a status saying why there is none."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").unlink(missing_ok=True)
-    command = launch_command(mission, robots, seed, rate, platform, out, bag)
+    command = launch_command(mission, robots, seed, rate, platform, out, bag, method)
     t0 = time.monotonic()
     try:
         env = {**os.environ, "ROS_MASTER_URI": f"http://localhost:{port}"}
@@ -107,6 +109,7 @@ def main(argv=None) -> int:
     parser.add_argument("--mission", default="cave")
     parser.add_argument("--robots", type=int, default=3)
     parser.add_argument("--seeds", type=seed_range, default=seed_range("0-19"))
+    parser.add_argument("--method", default=None, help="the strategy (default: sim.launch's, bodyguards)")
     parser.add_argument("--rate", type=float, default=10.0)
     parser.add_argument("--platform", choices=("kinematic", "stage"), default="kinematic")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds per launch")
@@ -118,7 +121,7 @@ def main(argv=None) -> int:
     results = []
     for seed in args.seeds:
         r = launch(args.mission, args.robots, seed, args.rate, args.platform,
-                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout, port, args.bag)
+                   args.out / f"{args.mission}_{args.robots}_{seed}", args.timeout, port, args.bag, args.method)
         results.append(r)
         print(launch_line(args.mission, args.robots, seed, r), flush=True)
     print(totals(results))

@@ -45,3 +45,5 @@ def test_a_launch_is_sim_launch_with_its_mission_seed_and_bag():
     assert command == ["roslaunch", "bodyguards", "sim.launch", "mission:=cave", "robots:=3", "seed:=6", "rate:=10",
                        "platform:=kinematic", "exit:=true", "out:=/tmp/x/cave_3_6"]
     assert graph_launches.launch_command("cave", 3, 6, 10.0, "kinematic", out, bag=True)[-1] == "bag:=true"
+    ring = graph_launches.launch_command("office", 3, 0, 10.0, "kinematic", out, bag=True, method="bodyguards-ring")
+    assert ring[-2:] == ["method:=bodyguards-ring", "bag:=true"]
