@@ -6,13 +6,18 @@ that still holds what the operator lacks would stand idle for good, and the oper
 for that news, with it (seen in the ROS graph with one robot left: 700 s, 2 m apart behind a
 wall). So an idle robot with news searches: it visits, in turn, the places the operator may
 be waiting at (the predicted replan's end, the temporary goal of its news, where the news saw
-it, the corners of its path), and begins again when all were visited.
+it, the corners of its path), then sweeps the known free space the operator can have walked
+to since (``sweep_places``), and begins again when all were visited. The sweep is what makes
+the search end: the operator may have moved on news of another robot that this one never
+heard of, and then none of the likely places is where it waits.
 """
 
 from __future__ import annotations
 
 import math
 from typing import List, Optional
+
+import numpy as np
 
 from bodyguards import core
 from bodyguards.agent.strategy_api import AgentView, Plan
@@ -21,6 +26,7 @@ from bodyguards.strategy.operator import OperatorParams, plan_operator
 
 SEARCH = "search"  # ``memory["return_rule"]`` of a return that is a search
 SEEN_M = 1.0  # a place within this distance [m] of one already searched counts as searched
+SWEEP_MAX_M = 4.0  # [m] the sweep's places are at most this far apart (the radio's range if shorter)
 
 
 def search_places(robot: AgentView) -> List[core.Point]:
@@ -67,6 +73,31 @@ def predict_replan(robot: AgentView, operator: OperatorParams) -> bool:
     return True
 
 
+def sweep_places(robot: AgentView) -> List[core.Point]:
+    """Places that cover the known free space of the robot's map reachable from where the news
+    saw the operator: the map cut into squares as wide as the radio's range (at most
+    ``SWEEP_MAX_M``), in each the reachable cell nearest to where the news saw the operator,
+    the nearest squares first. Empty when that point is off the map or not known free.
+
+    The operator only walks known free space, so wherever it waits is in one of the squares,
+    and a robot at its place is within the radio's range of most of it.
+    """
+    news = robot.operator_news
+    grid = robot.knowledge.grid
+    if news is None or not grid.contains(news.position):
+        return []
+    field = core.distance_field(grid, news.position)
+    ys, xs = np.nonzero(np.isfinite(field))
+    if xs.size == 0:
+        return []
+    side = max(1, int(min(robot.params.comm_range, SWEEP_MAX_M) / grid.resolution))
+    square = (ys // side) * (grid.width // side + 1) + xs // side
+    order = np.lexsort((field[ys, xs], square))  # by square, nearest first within each
+    first = order[np.r_[True, square[order][1:] != square[order][:-1]]]
+    first = first[np.argsort(field[ys[first], xs[first]], kind="stable")]
+    return [grid.center_of((int(xs[k]), int(ys[k]))) for k in first]
+
+
 def search_plan(robot: AgentView) -> Optional[Plan]:
     """A return to the next place not yet searched for this news; None when none is reachable.
 
@@ -80,7 +111,8 @@ def search_plan(robot: AgentView) -> Optional[Plan]:
     searched = mem.get("searched")
     if searched is None or searched[0] != news.time:
         searched = mem["searched"] = (news.time, [])
-    places = search_places(robot)
+    likely = search_places(robot)
+    places = likely + [p for p in sweep_places(robot) if all(math.dist(p, q) > SEEN_M for q in likely)]
     for _ in range(2):  # the second round begins again once every place was searched
         for place in places:
             if any(math.dist(place, q) <= SEEN_M for q in searched[1]):
