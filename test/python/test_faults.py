@@ -14,7 +14,7 @@ from bodyguards import cli
 from bodyguards.agent.strategy_api import Plan
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.engine import Simulation
-from bodyguards.sim.faults import FaultModel, shifted
+from bodyguards.sim.faults import FaultModel, map_error_bound, shifted
 from bodyguards.sim.metrics import summary
 from bodyguards.sim.runner import build_simulation
 from bodyguards.strategy.reference import ReferenceStrategy
@@ -196,6 +196,18 @@ def test_pose_noise_misplaces_map_cells_by_at_most_the_bound():
     noiseless.run()
     assert all(((r.view.knowledge.grid.data < 0) | (r.view.knowledge.grid.data == truth)).all()
                for r in noiseless.robots)
+
+
+def test_the_briefing_tells_every_agent_how_far_scans_may_land_off():
+    """E18: the whole cells a pose error moves a scan by, on both axes, as a distance."""
+    assert map_error_bound(0.0, 0.2) == 0.0 and map_error_bound(0.09, 0.2) == 0.0  # below half a cell
+    assert map_error_bound(0.2, 0.2) == pytest.approx(0.2 * math.sqrt(2.0))
+    assert map_error_bound(0.35, 0.2) == pytest.approx(0.4 * math.sqrt(2.0))
+    mission = long_tiny_rooms()
+    noisy = build_simulation(mission, ReferenceStrategy(), faults=FaultSpec(pose_noise=0.2))
+    assert noisy.params.pose_error == pytest.approx(map_error_bound(0.2, mission.truth.resolution))
+    assert all(r.view.params.pose_error == noisy.params.pose_error for r in [*noisy.robots, noisy.operator])
+    assert build_simulation(mission, ReferenceStrategy()).params.pose_error == 0.0
 
 
 # ---- mission keys and flags -------------------------------------------------------------

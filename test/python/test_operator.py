@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 
 from bodyguards import core
-from bodyguards.strategy.operator import OperatorParams, pick_frontier, plan_operator, safe_operator_map
+from bodyguards.strategy.operator import (
+    OperatorParams,
+    operator_step,
+    pick_frontier,
+    plan_operator,
+    safe_operator_map,
+    with_pose_margin,
+)
 from conftest import ascii_grid
 
 PARAMS = OperatorParams(risk_range=2.0, sample_step=0.2, min_cluster_size=1)
@@ -49,6 +56,26 @@ def test_known_risk_region_is_avoided_and_can_trap_the_operator():
     blocker = core.Adversary((8.5, 2.5), 3.0)
     plan = plan_operator((1.5, 2.5), known, [blocker], (12.5, 2.5), PARAMS)
     assert plan.path == () and math.isinf(plan.estimate)  # the only corridor is covered: wait
+
+
+def test_with_robots_that_misplace_what_they_map_the_operator_keeps_that_much_farther():
+    """E18: a one-cell gap past an adversary (2.9 m range, the gap's cells 3.0 m from it) is
+    open to an operator told its robots map exactly, closed to one told they may be 0.28 m off."""
+    from bodyguards.agent.knowledge import Knowledge
+    from bodyguards.agent.strategy_api import AgentView, MissionParams
+
+    known = ROOM.with_data(np.where(ROOM.data < 0, np.int8(core.FREE), ROOM.data).astype(np.int8))
+    plans = []
+    for pose_error in (0.0, 0.28):
+        knowledge = Knowledge(known, np.zeros(known.shape), np.ones(known.shape, bool))
+        knowledge.learn_adversary(0, core.Adversary((8.5, 1.5), 2.9))
+        view = AgentView("operator", -1, (1.5, 2.5), knowledge, MissionParams(goal=(12.5, 2.5), pose_error=pose_error))
+        plans.append(operator_step(view, PARAMS))
+    assert plans[0].mode == "move" and plans[0].target == (12.5, 2.5)
+    assert plans[1].mode == "wait" and plans[1].waypoints == ()
+    grown, adversaries = with_pose_margin(PARAMS, [core.Adversary((8.5, 1.5), 2.9)], 0.28)
+    assert grown.risk_range == pytest.approx(2.28) and adversaries[0].risk_range == pytest.approx(3.18)
+    assert with_pose_margin(PARAMS, [], 0.0) == (PARAMS, [])
 
 
 def test_operator_waits_when_nothing_safe_is_left():

@@ -11,7 +11,7 @@ from bodyguards.agent.strategy_api import MissionParams
 from bodyguards.graph import briefing
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
-PARAMS = MissionParams(goal=(14.5, 10.5), detection_range=3.0, comm_range=math.inf, robots=3)
+PARAMS = MissionParams(goal=(14.5, 10.5), detection_range=3.0, comm_range=math.inf, robots=3, pose_error=0.28)
 
 
 def test_the_briefing_round_trips_through_plain_values():
@@ -28,6 +28,8 @@ def test_the_briefing_round_trips_through_plain_values():
     ("replan_period", float("inf"), "replan_period"),
     ("robot_sped", 1.0, "robot_sped: unknown key"),
     ("turn_rate", True, "turn_rate"),
+    ("pose_error", -0.1, "pose_error"),
+    ("pose_error", "small", "pose_error"),
 ])
 def test_bad_values_are_named(key, value, message):
     values = {**briefing.to_dict(PARAMS), key: value}
@@ -42,7 +44,8 @@ def test_values_left_out_take_the_mission_defaults():
 
 
 @pytest.mark.parametrize("field, value", [("robot_speed", -1.0), ("comm_range", 0.0), ("operator_speed", math.nan),
-                                          ("sensor_range", math.inf), ("robots", 1.5), ("goal", (math.nan, 0.0))])
+                                          ("sensor_range", math.inf), ("robots", 1.5), ("goal", (math.nan, 0.0)),
+                                          ("pose_error", math.inf), ("pose_error", True)])
 def test_mission_params_check_themselves(field, value):
     with pytest.raises(ValueError, match=field):
         MissionParams(**{"goal": (0.0, 0.0), field: value})

@@ -79,6 +79,9 @@ class MissionParams:
         comm_range: the range of ``eq:com`` [m], > 0; ``inf`` for unlimited.
         replan_period: the operator's replanning period [s], > 0.
         robots: team size, >= 1.
+        pose_error: how far [m] a robot may misplace what it maps and detects (its localisation
+            error bound on the map), >= 0: the operator keeps this much farther from adversaries
+            and from the space they may stand in (E18).
     """
 
     goal: core.Point
@@ -90,6 +93,7 @@ class MissionParams:
     comm_range: float = 5.0
     replan_period: float = 2.0
     robots: int = 1
+    pose_error: float = 0.0
 
     def __post_init__(self) -> None:
         try:
@@ -106,6 +110,9 @@ class MissionParams:
                 raise ValueError(f"{name}: must be {unit}a positive number, got {value!r}")
         if isinstance(self.robots, bool) or not isinstance(self.robots, int) or self.robots < 1:
             raise ValueError(f"robots: expected a whole number >= 1, got {self.robots!r}")
+        if isinstance(self.pose_error, bool) or not isinstance(self.pose_error, (int, float)) \
+                or not (math.isfinite(self.pose_error) and self.pose_error >= 0):
+            raise ValueError(f"pose_error: must be a finite number >= 0 [m], got {self.pose_error!r}")
 
 
 # MissionParams' numbers, each > 0 (comm_range may be inf).

@@ -11,7 +11,7 @@ from bodyguards import core
 from bodyguards.agent.strategy_api import MissionParams, Strategy
 from bodyguards.sim.config import SimConfig
 from bodyguards.sim.engine import Simulation
-from bodyguards.sim.faults import FaultModel
+from bodyguards.sim.faults import FaultModel, map_error_bound
 from bodyguards.world.faults import FaultSpec
 
 JITTER_M = 1.0  # [m] adversaries and robot starts move by up to this much with the seed
@@ -63,6 +63,7 @@ def build_simulation(mission, strategy: Strategy, seed: int = 0, robots: Optiona
         comm_range=comm_range if comm_range is not None else mission.comm_range,
         replan_period=mission.replan_period,
         robots=n,
+        pose_error=map_error_bound(spec.pose_noise, truth.resolution),
     )
     adversaries = [core.Adversary(_jitter(truth, tuple(a.position), rng, JITTER_M), a.risk_range)
                    for a in mission.adversaries]

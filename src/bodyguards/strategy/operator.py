@@ -9,8 +9,8 @@ shortcut by the core's OMPL simplifier, at its speed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Optional, Sequence, Tuple
+from dataclasses import dataclass, replace
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -171,13 +171,25 @@ def plan_operator(position: core.Point, view: core.GridMap, adversaries: Sequenc
     return OperatorPlan(waypoints, target, estimate, to_goal)
 
 
+def with_pose_margin(params: OperatorParams, adversaries: Sequence[core.Adversary], margin: float
+                     ) -> Tuple[OperatorParams, List[core.Adversary]]:
+    """E18: the zones' radius and every adversary's risk range grown by ``margin`` [m], the
+    farthest the robots may misplace what they map and detect (``MissionParams.pose_error``)."""
+    if margin <= 0:
+        return params, list(adversaries)
+    grown = [core.Adversary(a.position, a.risk_range + margin) for a in adversaries]
+    return replace(params, risk_range=params.risk_range + margin), grown
+
+
 def operator_step(operator, params: OperatorParams = OperatorParams()):
     """The operator's plan for the simulator's agent view (``bodyguards.agent.strategy_api``).
 
     Replans when its knowledge changed (``Knowledge.version``) or its plan ran out; otherwise
     keeps the rest of the plan, since the same knowledge gives the same plan (and a waiting
     operator with unchanged knowledge gets its last plan back, not a replan). Risk is judged
-    on the cleared view: mapped but uncleared space may hide adversaries.
+    on the cleared view: mapped but uncleared space may hide adversaries. With robots that may
+    misplace what they map (``pose_error`` of the briefing), the operator keeps that much
+    farther from adversaries and zones (E18); the robots' model of it does not.
     """
     from bodyguards.agent.strategy_api import Plan
 
@@ -191,7 +203,8 @@ def operator_step(operator, params: OperatorParams = OperatorParams()):
     last = operator.memory.get("last_decision")
     if last is not None and last[0] == key:
         return last[1]
-    decision = plan_operator(operator.position, operator.knowledge.risk_view(), operator.knowledge.adversary_list(),
+    params, adversaries = with_pose_margin(params, operator.knowledge.adversary_list(), operator.params.pose_error)
+    decision = plan_operator(operator.position, operator.knowledge.risk_view(), adversaries,
                              operator.params.goal, params)
     estimate = decision.estimate if math.isfinite(decision.estimate) else None
     moving = len(decision.path) > 1 or (decision.path and math.dist(decision.path[0], operator.position) > 1e-6)
