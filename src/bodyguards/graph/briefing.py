@@ -14,7 +14,8 @@ from typing import Any, Dict, Mapping
 from bodyguards import core
 from bodyguards.agent.strategy_api import POSITIVE_MISSION_VALUES, MissionParams
 
-_KEYS = ("goal", *POSITIVE_MISSION_VALUES, "robots", "pose_error")
+_NUMBERS = (*POSITIVE_MISSION_VALUES, "pose_error")  # MissionParams checks each one's range
+_KEYS = ("goal", *_NUMBERS, "robots")
 
 
 def to_dict(params: MissionParams) -> Dict[str, Any]:
@@ -47,7 +48,7 @@ def from_dict(values: Mapping[str, Any]) -> MissionParams:
     except (TypeError, ValueError):
         raise ValueError(f"goal: expected [x, y] in metres, got {goal!r}") from None
     numbers = {}
-    for key in POSITIVE_MISSION_VALUES:
+    for key in _NUMBERS:
         if key not in values:
             continue
         raw = values[key]
@@ -58,12 +59,6 @@ def from_dict(values: Mapping[str, Any]) -> MissionParams:
         except (TypeError, ValueError):
             raise ValueError(f"{key}: expected a number, got {raw!r}") from None
     extra = {"robots": values["robots"]} if "robots" in values else {}
-    if "pose_error" in values:
-        raw = values["pose_error"]
-        try:
-            extra["pose_error"] = float(raw) if not isinstance(raw, bool) else raw
-        except (TypeError, ValueError):
-            raise ValueError(f"pose_error: expected a number, got {raw!r}") from None
     return MissionParams(goal=(gx, gy), **numbers, **extra)
 
 

@@ -103,8 +103,7 @@ def map_error_bound(pose_noise: float, resolution: float) -> float:
     """How far [m] a robot whose pose error stays within ``pose_noise`` [m] may misplace what it
     maps and detects: its scans land whole cells off (:func:`cell_shift`), up to that many on
     each axis."""
-    cells = round(pose_noise / resolution) if pose_noise > 0 else 0
-    return cells * resolution * math.sqrt(2.0)
+    return round(pose_noise / resolution) * resolution * math.sqrt(2.0)
 
 
 def shifted(array: np.ndarray, dx: int, dy: int, fill) -> np.ndarray:

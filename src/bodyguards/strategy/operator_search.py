@@ -15,7 +15,7 @@ heard of, and then none of the likely places is where it waits.
 from __future__ import annotations
 
 import math
-from typing import List, Optional
+from typing import Iterator, List, Optional
 
 import numpy as np
 
@@ -98,6 +98,14 @@ def sweep_places(robot: AgentView) -> List[core.Point]:
     return [grid.center_of((int(xs[k]), int(ys[k]))) for k in first]
 
 
+def _places(robot: AgentView) -> Iterator[core.Point]:
+    """The likely places, then the sweep's that are not one of them: the sweep's field is
+    computed only once a search gets past the likely places."""
+    likely = search_places(robot)
+    yield from likely
+    yield from (p for p in sweep_places(robot) if all(math.dist(p, q) > SEEN_M for q in likely))
+
+
 def search_plan(robot: AgentView) -> Optional[Plan]:
     """A return to the next place not yet searched for this news; None when none is reachable.
 
@@ -111,10 +119,8 @@ def search_plan(robot: AgentView) -> Optional[Plan]:
     searched = mem.get("searched")
     if searched is None or searched[0] != news.time:
         searched = mem["searched"] = (news.time, [])
-    likely = search_places(robot)
-    places = likely + [p for p in sweep_places(robot) if all(math.dist(p, q) > SEEN_M for q in likely)]
     for _ in range(2):  # the second round begins again once every place was searched
-        for place in places:
+        for place in _places(robot):
             if any(math.dist(place, q) <= SEEN_M for q in searched[1]):
                 continue
             searched[1].append(place)
